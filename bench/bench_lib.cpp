@@ -254,6 +254,33 @@ RunRow make_row(const std::string& map, const Query& q, const std::string& metho
   return row;
 }
 
+RunRow derive_row(const RunRow& run, const QueryResult& r, int k, double total_ms) {
+  std::vector<size_t> order(r.paths.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return r.paths[a].found_ms < r.paths[b].found_ms;
+  });
+  RunRow row = run;
+  row.k = k;
+  const bool reached = order.size() >= size_t(k);
+  if (reached) order.resize(size_t(k));
+  row.status = reached ? std::string(to_string(Status::k_reached)) : run.status;
+  row.time_ms = reached ? r.paths[order.back()].found_ms : total_ms;
+  row.paths = order.size();
+  row.shortest = row.mean_length = row.longest = 0;
+  if (!order.empty()) {
+    double sum = 0;
+    row.shortest = row.longest = r.paths[order.front()].length;
+    for (size_t i : order) {
+      sum += r.paths[i].length;
+      row.shortest = std::min(row.shortest, r.paths[i].length);
+      row.longest = std::max(row.longest, r.paths[i].length);
+    }
+    row.mean_length = sum / double(order.size());
+  }
+  return row;
+}
+
 namespace {
 
 std::string fixed(double v, int digits) {

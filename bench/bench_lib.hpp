@@ -106,12 +106,17 @@ struct RunRow {
   double shortest = 0, mean_length = 0, longest = 0;  ///< map units; unused when paths == 0
   uint64_t expansions = 0;
   size_t peak_partial = 0;
-  bool inferred = false;  ///< not run: implied by a time-out at a smaller K (monotone methods)
+  bool inferred = false;  ///< not run at this K: derived from a run at a larger K (derive_row)
   std::string check = "-";
 };
 /// The row of a result.
 RunRow make_row(const std::string& map, const Query& q, const std::string& method, int k,
                 const QueryResult& r, double time_ms);
+/// @brief The row of K derived from `run`, the row of result `r` of a run at a larger K by a
+/// method whose work for K is a prefix of its work for a larger K (monotone_in_k): the first K
+/// paths found (Path::found_ms), the time the K-th was found, status k_reached; with fewer than
+/// K paths, all of them, `total_ms` and the run's status.
+RunRow derive_row(const RunRow& run, const QueryResult& r, int k, double total_ms);
 void write_run_row(std::ostream& out, const RunRow& row);
 
 /// Columns of graphs.tsv (Table I), in order.

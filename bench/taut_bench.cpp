@@ -145,9 +145,9 @@ int run_bench(const Settings& s, const std::string& command_line) {
       "repetitions: " + std::to_string(s.repetitions) + " (time_ms is the median)",
       "build_threads: " + std::to_string(s.build_threads),
       std::string("infer: ") +
-          (s.infer ? "on (a monotone method cut by the limit at K is not rerun at larger K; "
-                     "those rows have inferred = 1)"
-                   : "off"),
+          (s.infer ? "on (every method but paper runs once per query, at its largest K; the row of "
+                     "a smaller K is the moment its K-th path was found, inferred = 1)"
+                   : "off (one run per K)"),
       "rhcf_seed: " + std::to_string(s.seed),
   };
   for (const std::string& c : comments) {
@@ -217,42 +217,42 @@ int run_bench(const Settings& s, const std::string& command_line) {
 
     for (const Query& q : qs)
       for (const std::string& method : s.methods) {
-        const RunRow* cut = nullptr;  // the run that hit a limit at a smaller K
-        RunRow last;
-        for (int k : ks_for(s, method)) {
-          progress.update(
-              done, name + " q" + std::to_string(q.id) + " " + method + " K=" + std::to_string(k));
-          RunRow row;
-          if (cut) {
-            row = *cut;
-            row.k = k;
-            row.inferred = true;
-          } else {
-            std::vector<double> times;
-            QueryResult r;
-            for (int rep = 0; rep < s.repetitions; ++rep) {
-              const auto t0 = std::chrono::steady_clock::now();
-              r = ctx.run(method, q, k, limit_ms, s.seed);
-              times.push_back(
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                      .count());
-            }
-            std::sort(times.begin(), times.end());
-            row = make_row(name, q, method, k, r, times[times.size() / 2]);
-            if (s.check) row.check = ctx.check(method, q, r);
-            if (s.infer && monotone_in_k(method) &&
-                (r.status == Status::time_limit || r.status == Status::memory_limit ||
-                 r.status == Status::exhausted)) {
-              last = row;
-              cut = &last;
-            }
+        const std::vector<int> ks = ks_for(s, method);
+        // A monotone method runs once, at the largest K; the row of each K comes from the time
+        // its K-th path was found (derive_row). Paper's layer width is K: one run per K.
+        const bool once = s.infer && monotone_in_k(method);
+        for (size_t ki = 0; ki < ks.size(); ki = once ? ks.size() : ki + 1) {
+          const int k_run = once ? ks.back() : ks[ki];
+          progress.update(done, name + " q" + std::to_string(q.id) + " " + method +
+                                    " K=" + std::to_string(k_run));
+          std::vector<std::vector<double>> times(ks.size());
+          QueryResult r;
+          for (int rep = 0; rep < s.repetitions; ++rep) {
+            const auto t0 = std::chrono::steady_clock::now();
+            r = ctx.run(method, q, k_run, limit_ms, s.seed);
+            const double ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+            for (size_t j = once ? 0 : ki; j <= (once ? ks.size() - 1 : ki); ++j)
+              times[j].push_back(once ? derive_row(RunRow{}, r, ks[j], ms).time_ms : ms);
           }
-          write_run_row(runs, row);
-          runs.flush();
-          if (row.check != "-" && row.check != "ok")
+          const std::string check = s.check ? ctx.check(method, q, r) : "-";
+          if (check != "-" && check != "ok")
             std::fprintf(stderr, "\ntaut-bench: CHECK FAILED %s q%d %s K=%d: %s\n", name.c_str(),
-                         q.id, method.c_str(), k, row.check.c_str());
-          ++done;
+                         q.id, method.c_str(), k_run, check.c_str());
+          for (size_t j = once ? 0 : ki; j <= (once ? ks.size() - 1 : ki); ++j) {
+            std::sort(times[j].begin(), times[j].end());
+            const double median = times[j][times[j].size() / 2];
+            RunRow row = make_row(name, q, method, k_run, r, median);
+            if (once) {
+              row = derive_row(row, r, ks[j], median);
+              row.inferred = ks[j] != k_run;
+            }
+            row.check = check;
+            write_run_row(runs, row);
+            ++done;
+          }
+          runs.flush();
         }
       }
     if (!isatty(STDERR_FILENO))
@@ -315,7 +315,9 @@ int main(int argc, char** argv) {
       "--check", s.check,
       "check every answer: ends, legal segments, lengths, distinct classes (column check)");
   bool no_infer = false, no_summary = false;
-  app.add_flag("--no-infer", no_infer, "rerun larger K even after a time-out at a smaller K");
+  app.add_flag("--no-infer", no_infer,
+               "run every K separately (default: every method but paper runs once at its largest "
+               "K and the row of a smaller K is the time its K-th path was found)");
   app.add_flag("--no-summary", no_summary, "do not write summary.md and the figures");
   std::string summarize_dir;
   CLI::App* sum =

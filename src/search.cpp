@@ -388,7 +388,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
 
 void Search::record(uint32_t id) {
   load_chain(id);
-  res_.paths.push_back({ws_.chain, ws_.arena[id].g});
+  res_.paths.push_back({ws_.chain, ws_.arena[id].g, elapsed_ms()});
 }
 
 void Search::best_first() {

@@ -69,6 +69,66 @@ TEST(BenchQueries, ScenarioProblemsAreSpreadEvenly) {
   EXPECT_EQ(scenario_queries(p, 50).size(), 10u);
 }
 
+// The row of a smaller K from a run at a larger one: the first K paths found, not the K
+// shortest; the time the K-th was found; with fewer than K, the run's status and total time.
+TEST(BenchDerive, RowOfSmallerKIsTheFirstKFound) {
+  QueryResult r;
+  r.status = Status::time_limit;
+  for (const auto& [len, ms] : {std::pair{3.0, 2.0}, {4.0, 3.0}, {5.0, 1.0}}) {
+    Path p;
+    p.points = {{1, 1}, {3, 3}};
+    p.length = len;
+    p.found_ms = ms;
+    r.paths.push_back(p);
+  }
+  RunRow run = make_row("m", Query{}, "best", 9, r, 10.0);
+  const RunRow two = derive_row(run, r, 2, 10.0);
+  EXPECT_EQ(two.k, 2);
+  EXPECT_EQ(two.status, "k_reached");
+  EXPECT_EQ(two.paths, 2u);
+  EXPECT_DOUBLE_EQ(two.time_ms, 2.0);
+  EXPECT_DOUBLE_EQ(two.shortest, 3.0);
+  EXPECT_DOUBLE_EQ(two.mean_length, 4.0);
+  EXPECT_DOUBLE_EQ(two.longest, 5.0);
+  const RunRow four = derive_row(run, r, 4, 10.0);
+  EXPECT_EQ(four.status, "time_limit");
+  EXPECT_EQ(four.paths, 3u);
+  EXPECT_DOUBLE_EQ(four.time_ms, 10.0);
+  EXPECT_DOUBLE_EQ(four.mean_length, 4.0);
+}
+
+// What derive_row relies on: for every method but paper, the first K paths a run at a larger K
+// finds are exactly the answer of a run at K, and found_ms is the order they were found in.
+TEST(BenchDerive, MonotoneMethodsFindTheRunAtKFirst) {
+  MapContext ctx("bench_tiny", io::read_movingai_map(kData + "/bench_tiny.map"), 1);
+  const auto key = [](const std::vector<Path>& paths) {
+    std::set<std::vector<std::pair<int64_t, int64_t>>> out;
+    for (const Path& p : paths) {
+      std::vector<std::pair<int64_t, int64_t>> pts;
+      for (const Point& q : p.points) pts.emplace_back(q.x, q.y);
+      out.insert(pts);
+    }
+    return out;
+  };
+  for (const std::string& method : method_names()) {
+    if (!monotone_in_k(method)) continue;
+    for (const Query& q : random_queries(ctx.grid(), 6, 11)) {
+      const QueryResult big = ctx.run(method, q, 8, 0, 1);
+      std::vector<Path> by_time = big.paths;
+      std::stable_sort(by_time.begin(), by_time.end(),
+                       [](const Path& a, const Path& b) { return a.found_ms < b.found_ms; });
+      for (int k = 1; k <= 5; ++k) {
+        const QueryResult small = ctx.run(method, q, k, 0, 1);
+        const std::vector<Path> first(by_time.begin(),
+                                      by_time.begin() + std::min<ptrdiff_t>(k, ssize(by_time)));
+        EXPECT_EQ(key(small.paths), key(first)) << method << " q" << q.id << " K=" << k;
+        EXPECT_EQ(small.paths.size(), first.size()) << method << " q" << q.id << " K=" << k;
+      }
+    }
+  }
+  EXPECT_FALSE(monotone_in_k("paper"));
+}
+
 TEST(BenchTsv, ReaderNamesTheBadLine) {
   const fs::path d = fresh_dir("bad");
   std::ofstream(d / "runs.tsv") << "# c\nmap\tk\nA\t1\nB\n";

@@ -13,6 +13,9 @@ namespace taut {
 struct Path {
   std::vector<Point> points;
   double length = 0;  ///< sum of the segment lengths, in map units
+  /// Milliseconds from the start of the search call until it found this path (0 when the path
+  /// did not come from a search). The first K found are what a search for K would return.
+  double found_ms = 0;
 };
 
 /// Sum of the segment lengths of a polyline, in map units.

@@ -69,9 +69,10 @@ class Budget {
 
 /// A Path from polyline points: drops interior points where the polyline runs straight on (the
 /// merged segment is the union of legal segments, so still legal, and crosses the same rays), and
-/// keeps two points for a start equal to its goal.
-inline Path make_path(const std::vector<Point>& pts) {
+/// keeps two points for a start equal to its goal. `found_ms`: when the search found it.
+inline Path make_path(const std::vector<Point>& pts, double found_ms) {
   Path p;
+  p.found_ms = found_ms;
   for (const Point& q : pts) {
     if (!p.points.empty() && p.points.back() == q) continue;
     while (p.points.size() >= 2) {

@@ -193,7 +193,7 @@ QueryResult HomotopyAStar::find_paths(Cell start, Cell goal, const BaselineOptio
       for (uint32_t i = top.id; i != kNoParent; i = states[i].parent)
         pts.push_back(centre_point(cell_of(states[i].cell)));
       std::reverse(pts.begin(), pts.end());
-      result.paths.push_back(detail::make_path(pts));
+      result.paths.push_back(detail::make_path(pts, budget.elapsed_ms()));
       if (int(result.paths.size()) >= options.k) {
         why = Status::k_reached;
         stopped = true;

@@ -521,7 +521,7 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
     return result;
   }
   if (start == goal) {
-    result.paths.push_back(detail::make_path({centre_point(start), centre_point(goal)}));
+    result.paths.push_back(detail::make_path({centre_point(start), centre_point(goal)}, budget.elapsed_ms()));
     result.stats.search_ms = budget.elapsed_ms();
     return result;
   }
@@ -536,7 +536,7 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
   const auto single_path = [&]() {
     const std::vector<Cell> cells = grid_bfs(
         g, start, [goal](Cell c) { return c == goal; }, SIZE_MAX);
-    result.paths.push_back(detail::make_path(to_points(cells)));
+    result.paths.push_back(detail::make_path(to_points(cells), budget.elapsed_ms()));
     result.status = Status::exhausted;
     result.stats.search_ms = budget.elapsed_ms();
     return result;
@@ -734,7 +734,7 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
     HomotopyWords::Word word = m.words.word(pts);
     if (!classes.insert(std::move(word)).second) continue;
     idle = 0;
-    result.paths.push_back(detail::make_path(shorten_in_class(m.los, m.words, pts)));
+    result.paths.push_back(detail::make_path(shorten_in_class(m.los, m.words, pts), budget.elapsed_ms()));
     if (int(result.paths.size()) >= options.k) {
       why = Status::k_reached;
       break;
