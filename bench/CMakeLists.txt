@@ -3,7 +3,7 @@ add_executable(bench_build bench_build.cpp)
 target_link_libraries(bench_build PRIVATE taut benchmark::benchmark)
 target_compile_definitions(bench_build PRIVATE TAUT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_executable(bench_query bench_query.cpp)
-target_link_libraries(bench_query PRIVATE taut benchmark::benchmark)
+target_link_libraries(bench_query PRIVATE taut_benchlib benchmark::benchmark)
 target_compile_definitions(bench_query PRIVATE TAUT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(bench_graph_file bench_graph_file.cpp)

@@ -3,12 +3,13 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <map>
-#include <random>
 #include <string>
 
+#include "bench_lib.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/search.hpp"
 
@@ -84,48 +85,60 @@ BENCHMARK(BM_ConstraintMachinery)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 
-// Random connected problems, start not seeing the goal (the paper's setting), fixed seed.
-std::vector<std::pair<taut::Cell, taut::Cell>> problems(const taut::TangentGraph& g, int n,
-                                                        unsigned seed) {
-  std::mt19937 rng(seed);
-  const taut::Grid& grid = g.grid();
-  std::vector<std::pair<taut::Cell, taut::Cell>> out;
-  while (int(out.size()) < n) {
-    const taut::Cell a{int(rng() % grid.width()), int(rng() % grid.height())};
-    const taut::Cell b{int(rng() % grid.width()), int(rng() % grid.height())};
-    if (grid.blocked(a) || grid.blocked(b)) continue;
-    if (g.regions().label(a) != g.regions().label(b)) continue;
-    if (g.line_of_sight().legal(taut::centre_point(a), taut::centre_point(b))) continue;
-    out.emplace_back(a, b);
-  }
-  return out;
-}
-
-int paper_mean(int k, int count) {
+// The paper's figure: the mean time of K paths over `count` random connected problems per map
+// (both free, one region, start not seeing the goal: taut-bench's pairs, same seed), for best
+// and, as the baseline run in the same process, paper. Times are the median of `reps` runs.
+int paper_mean(int k, int count, int reps) {
   const char* maps[] = {"Berlin_1_256", "Denver_2_512", "Boston_2_256", "Milan_2_256",
                         "Moscow_2_256", "London_2_512", "Sydney_1_256", "Paris_0_512"};
-  std::printf("map\tproblems\tk\tmean_ms\tmedian_ms\tmax_ms\tmean_paths\n");
+  const taut::bench::MachineInfo mi = taut::bench::machine_info();
+  std::printf("# %s, %u cores, %s, %s; K=%d, %d problems per map (seed 1), median of %d runs\n",
+              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), k, count,
+              reps);
+  std::printf("map\tproblems\tk\tbest_mean_ms\tbest_median_ms\tbest_max_ms\tmean_paths\t"
+              "paper_mean_ms\tpaper_over_best\n");
+  double all_best = 0, all_paper = 0;
+  size_t all = 0;
   for (const char* name : maps) {
     const taut::TangentGraph& g = graph_of(name);
-    taut::QueryOptions opt;
-    opt.k = k;
     taut::Workspace ws;
-    std::vector<double> ms;
-    double paths = 0;
-    for (const auto& [a, b] : problems(g, count, 2026)) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const taut::QueryResult r = taut::find_paths(g, a, b, opt, ws);
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      paths += double(r.paths.size());
+    std::vector<double> best_ms;
+    double paths = 0, paper_sum = 0;
+    const auto time_of = [&](taut::SearchKind kind, taut::Cell a, taut::Cell b, size_t* found) {
+      taut::QueryOptions opt;
+      opt.k = k;
+      opt.search = kind;
+      std::vector<double> t;
+      for (int r = 0; r < reps; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const taut::QueryResult res = taut::find_paths(g, a, b, opt, ws);
+        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count());
+        if (found) *found = res.paths.size();
+      }
+      std::sort(t.begin(), t.end());
+      return t[t.size() / 2];
+    };
+    for (const taut::bench::Query& q : taut::bench::random_queries(g.grid(), count, 1)) {
+      size_t found = 0;
+      best_ms.push_back(time_of(taut::SearchKind::best, q.start, q.goal, &found));
+      paper_sum += time_of(taut::SearchKind::paper, q.start, q.goal, nullptr);
+      paths += double(found);
     }
-    std::vector<double> sorted = ms;
+    std::vector<double> sorted = best_ms;
     std::sort(sorted.begin(), sorted.end());
     double sum = 0;
-    for (double v : ms) sum += v;
-    std::printf("%s\t%d\t%d\t%.3f\t%.3f\t%.3f\t%.1f\n", name, count, k, sum / double(ms.size()),
-                sorted[sorted.size() / 2], sorted.back(), paths / double(ms.size()));
+    for (double v : best_ms) sum += v;
+    all_best += sum;
+    all_paper += paper_sum;
+    all += best_ms.size();
+    std::printf("%s\t%d\t%d\t%.3f\t%.3f\t%.3f\t%.1f\t%.3f\t%.2f\n", name, count, k,
+                sum / double(best_ms.size()), sorted[sorted.size() / 2], sorted.back(),
+                paths / double(best_ms.size()), paper_sum / double(best_ms.size()),
+                paper_sum / sum);
   }
+  std::printf("all\t%zu\t%d\t%.3f\t-\t-\t-\t%.3f\t%.2f\n", all, k, all_best / double(all),
+              all_paper / double(all), all_paper / all_best);
   return 0;
 }
 
@@ -135,7 +148,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--paper-mean") == 0) {
       const int k = i + 1 < argc ? std::atoi(argv[i + 1]) : 320;
-      return paper_mean(k > 0 ? k : 320, 100);
+      const int reps = i + 2 < argc ? std::atoi(argv[i + 2]) : 3;
+      return paper_mean(k > 0 ? k : 320, 100, reps > 0 ? reps : 3);
     }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

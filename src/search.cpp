@@ -2,6 +2,8 @@
 #include "taut/search.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -52,7 +54,12 @@ struct PartialPath {
   uint32_t in_edge;  // directed edge into vertex, or kNone when it comes from the start
   uint32_t depth;    // segments so far
   double g;          // length so far, map units
-  Point at;          // the vertex's point (kept here so a chain walk touches only the arena)
+  // The vertex's point (kept here so a chain walk touches only the arena) and, once the path is
+  // expanded, the bounding box of its points from the start to here (set_box); doubled
+  // coordinates fit 32 bits (kMaxSide).
+  int32_t x, y;
+  int32_t x0, y0, x1, y1;
+  Point at() const { return {x, y}; }
 };
 
 // Partial paths in fixed-size blocks: growth never copies what is stored, so a large search
@@ -66,7 +73,7 @@ class Arena {
   void clear() { size_ = 0; }  // blocks are kept for the next query
   void push_back(const PartialPath& p) {
     if ((size_ >> kShift) == blocks_.size())
-      blocks_.push_back(std::make_unique<PartialPath[]>(size_t{1} << kShift));
+      blocks_.push_back(std::make_unique_for_overwrite<PartialPath[]>(size_t{1} << kShift));
     (*this)[uint32_t(size_)] = p;
     ++size_;
   }
@@ -82,6 +89,74 @@ struct HeapEntry {
   uint32_t id;
   // std heaps are max-heaps: "less" means lower priority, i.e. larger f, then later id.
   bool operator<(const HeapEntry& o) const { return f > o.f || (f == o.f && id > o.id); }
+};
+
+// A monotone priority queue (a radix heap): no key pushed is below the last one popped, which
+// holds for best-first f = g + h with a consistent h, and for Dijkstra. Keys are the bits of
+// non-negative doubles (ordered like the doubles); among equal keys the smallest id comes first,
+// the order of a binary heap on (f, id). A push is one bucket append; an entry moves to a lower
+// bucket at most once per bit of its key.
+class RadixHeap {
+ public:
+  struct Entry {
+    uint64_t key;
+    uint32_t id;
+  };
+  static uint64_t key_of(double f) { return std::bit_cast<uint64_t>(f + 0.0); }
+  static double value_of(uint64_t key) { return std::bit_cast<double>(key); }
+  void clear() {
+    for (auto& b : buckets_) b.clear();
+    last_ = 0;
+    size_ = 0;
+    used_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
+  size_t size() const { return size_; }
+  uint64_t last() const { return last_; }  ///< key of the last entry popped (0 before any)
+  // A key below the last popped one (an f a rounding error below its parent's) is raised to it.
+  void push(uint64_t key, uint32_t id) {
+    key = std::max(key, last_);
+    const size_t b = bucket(key);
+    buckets_[b].push_back({key, id});
+    used_ |= uint64_t{b != 0} << ((b - 1) & 63);
+    ++size_;
+  }
+  Entry pop() {
+    if (buckets_[0].empty()) {
+      // The lowest non-empty bucket; its smallest key becomes the new last, and its entries
+      // all land in lower buckets.
+      const size_t i = size_t(std::countr_zero(used_)) + 1;
+      used_ &= used_ - 1;
+      std::vector<Entry>& b = buckets_[i];
+      uint64_t m = b[0].key;
+      for (const Entry& e : b) m = std::min(m, e.key);
+      last_ = m;
+      for (const Entry& e : b) {
+        const size_t to = bucket(e.key);
+        buckets_[to].push_back(e);
+        used_ |= uint64_t{to != 0} << ((to - 1) & 63);
+      }
+      b.clear();
+    }
+    std::vector<Entry>& z = buckets_[0];
+    size_t best = 0;
+    for (size_t j = 1; j < z.size(); ++j)
+      if (z[j].id < z[best].id) best = j;
+    const Entry e = z[best];
+    z[best] = z.back();
+    z.pop_back();
+    --size_;
+    return e;
+  }
+
+ private:
+  size_t bucket(uint64_t key) const {
+    return key == last_ ? 0 : size_t(64 - std::countl_zero(key ^ last_));
+  }
+  std::array<std::vector<Entry>, 65> buckets_;
+  uint64_t last_ = 0;
+  size_t size_ = 0;
+  uint64_t used_ = 0;  // bit b - 1 set: bucket b (1..64) is not empty
 };
 
 // Does the closed segment pq meet the open rectangle of cells r? Exact, Liang-Barsky on rationals.
@@ -120,12 +195,13 @@ double turn_cosine(Point a, Point b, Point c) {
 
 struct Workspace::Impl {
   Arena arena;
-  std::vector<HeapEntry> heap, secondary;
-  std::vector<uint32_t> layer, next_layer;
-  std::vector<double> h;
+  std::vector<HeapEntry> heap, secondary;  // heap: the start's segments, then paper's layers
+  RadixHeap open, dijkstra;                 // best-first's queue; the heuristic's Dijkstra
+  std::vector<uint32_t> layer;
+  std::vector<double> h;         // distance to the goal: final where settled, else tentative
+  std::vector<uint8_t> settled;  // h[v] final (the reverse Dijkstra took v)
   std::vector<uint8_t> sees_goal;
   std::vector<NodeId> start_nodes, goal_nodes;
-  std::vector<std::pair<double, NodeId>> dijkstra;
   std::vector<Point> chain;  // points of the partial path being expanded, start first
   VisibilityScanner::ScanBuffer scan;
 };
@@ -159,7 +235,6 @@ class Search {
   double elapsed_ms() const {
     return std::chrono::duration<double, std::milli>(Clock::now() - clock_start_).count();
   }
-  Point point_of(uint32_t vertex) const { return vertex == kGoal ? t_ : g_.node(vertex).point(); }
   bool segment_allowed(Point a, Point b) const;
   bool turn_allowed(Point a, Point b, Point c) const;
   // Collects the points of partial path id into ws_.chain (start first) with segment boxes.
@@ -170,14 +245,26 @@ class Search {
   // chain; used by best-first, which tests a path when it is taken, not when it is made).
   bool last_segment_simple(uint32_t id);
   bool stop_now();
-  uint32_t add(uint32_t parent, uint32_t vertex, uint32_t in_edge, double g);
+  // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
+  [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
+               Point at);
+  // The box of partial path id from its parent's (set when the parent was expanded); every
+  // path a chain walk passes has been expanded, so has its box.
+  [[gnu::always_inline]] inline void set_box(uint32_t id);
   // Extends partial path id with every allowed successor; calls emit(child id, f).
   // With lazy, the no-loop test is left to the caller (done when the child is taken).
   // kConstrained false compiles every extra-constraint test out: the default query pays nothing.
   template <bool kConstrained, class Emit>
   void expand(uint32_t id, bool lazy, Emit&& emit);
   void record(uint32_t id);
-  double h_of(NodeId v) const;
+  // The heuristic of best-first: the exact distance to the goal over the tangent graph, by a
+  // reverse Dijkstra advanced only as far as the search asks (h_of: a lower bound until then).
+  [[gnu::always_inline]] inline double h_of(NodeId v) const;
+  // Runs the Dijkstra until v is settled or its frontier passes `need` (always one step at
+  // least); false when the budget stopped it.
+  bool advance(NodeId v, double need);
+  bool dijkstra_step();
+  double frontier() const { return RadixHeap::value_of(ws_.dijkstra.last()); }
   void best_first();
   void paper();
 
@@ -233,40 +320,28 @@ void Search::connect() {
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 
-  // Exact distance to the goal over the tangent graph, ignoring tautness: a consistent h.
+  // Exact distance to the goal over the tangent graph, ignoring tautness: a consistent h. The
+  // Dijkstra starts here and advances on demand; the length bound needs the optimum first, so
+  // with it the Dijkstra runs to the end.
   ws_.h.assign(n, kInf);
+  ws_.settled.assign(n, 0);
+  RadixHeap& pq = ws_.dijkstra;
+  pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
-    auto& pq = ws_.dijkstra;
-    pq.clear();
-    auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
     for (NodeId v : ws_.goal_nodes) {
       const double d = map_length(g_.node(v).point(), t_);
       if (d < ws_.h[v]) {
         ws_.h[v] = d;
-        pq.emplace_back(d, v);
-        std::push_heap(pq.begin(), pq.end(), cmp);
-      }
-    }
-    while (!pq.empty()) {
-      // On a big map this Dijkstra alone can outlast a short time limit (730 ms on a 1024^2
-      // map with 11 million edges): the budget and the cancel flag cover it too, and the
-      // search then stops at its first check.
-      if (stop_now()) return;
-      std::pop_heap(pq.begin(), pq.end(), cmp);
-      const auto [d, u] = pq.back();
-      pq.pop_back();
-      if (d > ws_.h[u]) continue;
-      for (EdgeId e = g_.first_edge(u); e < g_.end_edge(u); ++e) {
-        const NodeId v = g_.target(e);
-        const double nd = d + g_.length(e);
-        if (nd < ws_.h[v]) {
-          ws_.h[v] = nd;
-          pq.emplace_back(nd, v);
-          std::push_heap(pq.begin(), pq.end(), cmp);
-        }
+        pq.push(RadixHeap::key_of(d), v);
       }
     }
     if (c_.max_length_ratio > 0) {
+      // On a big map this Dijkstra alone can outlast a short time limit (730 ms on a 1024^2
+      // map with 11 million edges): the budget and the cancel flag cover it too, and the
+      // search then stops at its first check.
+      while (dijkstra_step()) {
+      }
+      if (stopped_) return;
       double best = sees_directly_ ? map_length(s_, t_) : kInf;
       for (NodeId v : ws_.start_nodes)
         best = std::min(best, map_length(s_, g_.node(v).point()) + ws_.h[v]);
@@ -275,9 +350,42 @@ void Search::connect() {
   }
 }
 
+bool Search::dijkstra_step() {
+  RadixHeap& pq = ws_.dijkstra;
+  while (!pq.empty()) {
+    if (stop_now()) return false;
+    const RadixHeap::Entry top = pq.pop();
+    const NodeId u = top.id;
+    const double d = RadixHeap::value_of(top.key);
+    if (ws_.settled[u] || d > ws_.h[u]) continue;
+    ws_.settled[u] = 1;
+    for (EdgeId e = g_.first_edge(u); e < g_.end_edge(u); ++e) {
+      const NodeId v = g_.target(e);
+      const double nd = d + g_.length(e);
+      if (nd < ws_.h[v]) {
+        ws_.h[v] = nd;
+        pq.push(RadixHeap::key_of(nd), v);
+      }
+    }
+    return true;
+  }
+  return false;
+}
+
+bool Search::advance(NodeId v, double need) {
+  do {
+    if (!dijkstra_step()) return !stopped_;
+  } while (!ws_.settled[v] && frontier() <= need);
+  return true;
+}
+
 double Search::h_of(NodeId v) const {
-  if (opt_.search == SearchKind::best) return ws_.h[v];
-  return map_length(g_.node(v).point(), t_);
+  if (opt_.search != SearchKind::best) return map_length(g_.node(v).point(), t_);
+  if (ws_.settled[v]) return ws_.h[v];
+  // Not taken yet: at least the frontier (every node left is that far), and at least the
+  // straight line; infinite once the Dijkstra is over (v cannot reach the goal).
+  if (ws_.dijkstra.empty()) return kInf;
+  return std::max(frontier(), map_length(g_.node(v).point(), t_));
 }
 
 void Search::load_chain(uint32_t id) {
@@ -285,7 +393,7 @@ void Search::load_chain(uint32_t id) {
   const Arena& arena = ws_.arena;
   chain.resize(arena[id].depth + 1);
   Point* out = chain.data() + chain.size();
-  for (uint32_t k = id; k != kNone; k = arena[k].parent) *--out = arena[k].at;
+  for (uint32_t k = id; k != kNone; k = arena[k].parent) *--out = arena[k].at();
   chain[0] = s_;
 }
 
@@ -306,16 +414,48 @@ bool Search::no_loop(Point p) const {
 }
 
 bool Search::last_segment_simple(uint32_t id) {
-  const uint32_t parent = ws_.arena[id].parent;
-  if (parent == kNone) return true;
-  load_chain(parent);
-  return no_loop(ws_.arena[id].at);
+  // Walks the prefix tree from the leaf instead of loading the chain: one arena read a segment.
+  const Arena& arena = ws_.arena;
+  const PartialPath& leaf = arena[id];
+  if (leaf.parent == kNone) return true;
+  const PartialPath& parent = arena[leaf.parent];
+  const Point a = parent.at(), p = leaf.at();
+  const int64_t x0 = std::min(a.x, p.x), x1 = std::max(a.x, p.x);
+  const int64_t y0 = std::min(a.y, p.y), y1 = std::max(a.y, p.y);
+  // The segment into parent shares only the bend; every earlier one, from c to d, is tested,
+  // until the box of the points left (start to d) misses the new segment's box.
+  uint32_t k = parent.parent;
+  if (k == kNone) return true;
+  Point d = arena[k].at();
+  while (true) {
+    const PartialPath& node = arena[k];
+    if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) return true;
+    const uint32_t up = node.parent;
+    const Point c = up == kNone ? s_ : arena[up].at();
+    if (!(std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 ||
+          std::min(c.y, d.y) > y1) &&
+        segments_touch(a, p, c, d))
+      return false;
+    if (up == kNone) return true;
+    d = c;
+    k = up;
+  }
 }
 
-uint32_t Search::add(uint32_t parent, uint32_t vertex, uint32_t in_edge, double g) {
-  const uint32_t depth = parent == kNone ? 1 : ws_.arena[parent].depth + 1;
-  ws_.arena.push_back({parent, vertex, in_edge, depth, g, point_of(vertex)});
+uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge,
+                     double g, Point at) {
+  ws_.arena.push_back({parent, vertex, in_edge, depth, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
   return uint32_t(ws_.arena.size() - 1);
+}
+
+void Search::set_box(uint32_t id) {
+  PartialPath& p = ws_.arena[id];
+  const PartialPath* q = p.parent == kNone ? nullptr : &ws_.arena[p.parent];
+  const int32_t sx = int32_t(s_.x), sy = int32_t(s_.y);
+  p.x0 = std::min(p.x, q ? q->x0 : sx);
+  p.y0 = std::min(p.y, q ? q->y0 : sy);
+  p.x1 = std::max(p.x, q ? q->x1 : sx);
+  p.y1 = std::max(p.y, q ? q->y1 : sy);
 }
 
 bool Search::stop_now() {
@@ -337,10 +477,11 @@ bool Search::stop_now() {
 template <bool kConstrained, class Emit>
 void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
   ++res_.stats.expansions;
+  set_box(id);
   const PartialPath pp = ws_.arena[id];
   const NodeId v = pp.vertex;
   const Point pv = g_.node(v).point();
-  const Point prev = pp.parent == kNone ? s_ : point_of(ws_.arena[pp.parent].vertex);
+  const Point prev = pp.parent == kNone ? s_ : ws_.arena[pp.parent].at();
   const Quadrant qv = g_.node(v).quadrant;
   if (!lazy || (kConstrained && c_.partial)) load_chain(id);
   auto simple = [&](Point pw) { return lazy || no_loop(pw); };
@@ -361,7 +502,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
     if constexpr (kConstrained)
       if (!turn_allowed(prev, pv, pw) || !segment_allowed(pv, pw)) continue;
     if (!simple(pw)) continue;
-    const uint32_t child = add(id, w, f, gw);
+    const uint32_t child = add(id, pp.depth + 1, w, f, gw, pw);
     if (kConstrained && c_.partial) {
       load_chain(child);
       const bool keep = c_.partial(ws_.chain, gw);
@@ -375,7 +516,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
     const double gt = pp.g + map_length(pv, t_);
     if (gt <= bound_ &&
         (!kConstrained || (turn_allowed(prev, pv, t_) && segment_allowed(pv, t_))) && simple(t_)) {
-      const uint32_t child = add(id, kGoal, kNone, gt);
+      const uint32_t child = add(id, pp.depth + 1, kGoal, kNone, gt, t_);
       bool keep = true;
       if (kConstrained && c_.partial) {
         load_chain(child);
@@ -392,19 +533,31 @@ void Search::record(uint32_t id) {
 }
 
 void Search::best_first() {
-  auto& heap = ws_.heap;
-  auto push = [&](uint32_t id, double f) {
-    heap.push_back({f, id});
-    std::push_heap(heap.begin(), heap.end());
-  };
-  while (!heap.empty()) {
+  RadixHeap& open = ws_.open;
+  open.clear();
+  for (const HeapEntry& e : ws_.heap) open.push(RadixHeap::key_of(e.f), e.id);
+  ws_.heap.clear();
+  auto push = [&](uint32_t id, double f) { open.push(RadixHeap::key_of(f), id); };
+  while (!open.empty()) {
     if (stop_now()) return;
-    std::pop_heap(heap.begin(), heap.end());
-    const HeapEntry top = heap.back();
-    heap.pop_back();
-    if (!last_segment_simple(top.id)) continue;
-    if (ws_.arena[top.id].vertex == kGoal) {
-      record(top.id);
+    const RadixHeap::Entry entry = open.pop();
+    const uint32_t top = entry.id;
+    const PartialPath& pp = ws_.arena[top];
+    if (pp.vertex != kGoal && !ws_.settled[pp.vertex]) {
+      // Its f was a lower bound: advance the heuristic, then queue it again with a better one
+      // (the same order as an eager Dijkstra: equal f, smaller id first).
+      if (!advance(pp.vertex, RadixHeap::value_of(entry.key) - pp.g)) return;
+      const double h = h_of(pp.vertex);
+      if (h != kInf) open.push(RadixHeap::key_of(pp.g + h), top);
+      continue;
+    }
+    if (pp.vertex != kGoal && RadixHeap::key_of(pp.g + ws_.h[pp.vertex]) > entry.key) {
+      open.push(RadixHeap::key_of(pp.g + ws_.h[pp.vertex]), top);
+      continue;
+    }
+    if (!last_segment_simple(top)) continue;
+    if (ws_.arena[top].vertex == kGoal) {
+      record(top);
       if (res_.paths.size() >= want_) {
         res_.status = Status::k_reached;
         return;
@@ -412,9 +565,9 @@ void Search::best_first() {
       continue;
     }
     if (constrained_) {
-      expand<true>(top.id, true, push);
+      expand<true>(top, true, push);
     } else {
-      expand<false>(top.id, true, push);
+      expand<false>(top, true, push);
     }
   }
   res_.status = Status::exhausted;
@@ -424,7 +577,6 @@ void Search::paper() {
   // Algorithm 11: layers of at most K partial paths with the smallest f; the rest wait in a
   // secondary queue ordered by f and refill a layer that has fewer than K.
   auto& layer = ws_.layer;
-  auto& next = ws_.next_layer;
   auto& secondary = ws_.secondary;
   const size_t width = std::min<size_t>(want_, size_t(1) << 20);
   std::vector<HeapEntry> candidates;
@@ -502,17 +654,15 @@ void Search::run() {
     const Point pv = g_.node(v).point();
     const double gv = map_length(s_, pv);
     if (gv + hv > bound_ || !segment_allowed(s_, pv)) continue;
-    const uint32_t id = add(kNone, v, kNone, gv);
+    const uint32_t id = add(kNone, 1, v, kNone, gv, pv);
     if (c_.partial && !c_.partial({s_, pv}, gv)) continue;
     ws_.heap.push_back({gv + hv, id});
-    std::push_heap(ws_.heap.begin(), ws_.heap.end());
   }
   if (sees_directly_) {
     const double d = map_length(s_, t_);
     if (d <= bound_ && segment_allowed(s_, t_) && (!c_.partial || c_.partial({s_, t_}, d))) {
-      const uint32_t id = add(kNone, kGoal, kNone, d);
+      const uint32_t id = add(kNone, 1, kGoal, kNone, d, t_);
       ws_.heap.push_back({d, id});
-      std::push_heap(ws_.heap.begin(), ws_.heap.end());
     }
   }
   if (opt_.search == SearchKind::best) {

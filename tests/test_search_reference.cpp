@@ -361,6 +361,38 @@ TEST_P(BundledMaps, BestKOneHundredIsThePrefixOfTwoHundred) {
   }
 }
 
+// The heuristic's Dijkstra advances only as far as the search asks; a length bound makes it run
+// to the end first (it needs the optimum). A bound that never binds must give the same answer,
+// path for path, in the same order, with the same number of expansions.
+TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
+  const std::string dir = TAUT_DATA_DIR;
+  const Grid grid = io::read_movingai_map(dir + "/maps/" + GetParam().map + ".map");
+  const auto problems = io::read_scenario(dir + "/scen/" + GetParam().scen);
+  const TangentGraph graph = TangentGraph::build(grid);
+  const size_t count = 6, step = std::max<size_t>(1, problems.size() / count);
+  for (size_t i = step / 3; i < problems.size(); i += step) {
+    const io::ScenarioProblem& pr = problems[i];
+    const std::string what = std::string(GetParam().map) + " scenario line " +
+                             std::to_string(pr.line) + ": start " + cell(pr.start) + " goal " +
+                             cell(pr.goal);
+    QueryOptions lazy;
+    lazy.k = 60;
+    lazy.max_partial_paths = kBundledCap;
+    QueryOptions full = lazy;
+    full.constraints.max_length_ratio = 1e9;
+    const QueryResult a = find_paths(graph, pr.start, pr.goal, lazy);
+    const QueryResult b = find_paths(graph, pr.start, pr.goal, full);
+    ASSERT_EQ(a.paths.size(), b.paths.size()) << what;
+    for (size_t j = 0; j < a.paths.size(); ++j) {
+      EXPECT_EQ(a.paths[j].points, b.paths[j].points) << what << " rank " << j;
+      EXPECT_EQ(a.paths[j].length, b.paths[j].length) << what << " rank " << j;
+    }
+    EXPECT_EQ(a.status, b.status) << what;
+    if (a.status != Status::memory_limit) EXPECT_EQ(a.stats.expansions, b.stats.expansions) << what;
+    if (HasFailure()) return;
+  }
+}
+
 // The strongest check at full scale: the K-th length L of `best` bounds a depth-first
 // enumeration, which must list exactly the paths returned (plus others tied at L).
 TEST_P(BundledMaps, BestMatchesTheBoundedEnumeration) {
