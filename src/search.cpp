@@ -5,7 +5,10 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -93,11 +96,13 @@ struct HeapEntry {
 
 // A monotone priority queue (a radix heap): no key pushed is below the last one popped, which
 // holds for best-first f = g + h with a consistent h, and for Dijkstra. Keys are the bits of
-// non-negative doubles (ordered like the doubles); among equal keys the smallest id comes first,
-// the order of a binary heap on (f, id). A push is one bucket append; an entry moves to a lower
+// non-negative doubles (ordered like the doubles); among equal keys the smallest id comes first
+// (the order of a binary heap on (f, id)), or with ties_by_id false the last pushed (Dijkstra,
+// whose distances do not depend on it). A push is one bucket append; an entry moves to a lower
 // bucket at most once per bit of its key.
 class RadixHeap {
  public:
+  explicit RadixHeap(bool ties_by_id) : ties_by_id_(ties_by_id) {}
   struct Entry {
     uint64_t key;
     uint32_t id;
@@ -139,9 +144,10 @@ class RadixHeap {
       b.clear();
     }
     std::vector<Entry>& z = buckets_[0];
-    size_t best = 0;
-    for (size_t j = 1; j < z.size(); ++j)
-      if (z[j].id < z[best].id) best = j;
+    size_t best = z.size() - 1;
+    if (ties_by_id_)
+      for (size_t j = 0; j + 1 < z.size(); ++j)
+        if (z[j].id < z[best].id) best = j;
     const Entry e = z[best];
     z[best] = z.back();
     z.pop_back();
@@ -157,6 +163,7 @@ class RadixHeap {
   uint64_t last_ = 0;
   size_t size_ = 0;
   uint64_t used_ = 0;  // bit b - 1 set: bucket b (1..64) is not empty
+  bool ties_by_id_;
 };
 
 // Does the closed segment pq meet the open rectangle of cells r? Exact, Liang-Barsky on rationals.
@@ -193,13 +200,57 @@ double turn_cosine(Point a, Point b, Point c) {
 
 }  // namespace
 
+// The heuristic's values per directed edge, stamped with the query that wrote them, so a query
+// neither clears nor touches the entries it does not use: the array is allocated zeroed by the
+// system (calloc: pages are mapped when first written) and reused by later queries.
+class EdgeValues {
+ public:
+  struct Entry {
+    double h;       // valid when seen == the current stamp
+    uint32_t seen;  // stamp of the query that set h
+    uint32_t done;  // stamp of the query that settled the edge
+  };
+  // Starts a query over `n` edges: every value unset, nothing settled.
+  void reset(size_t n) {
+    if (n > size_) {
+      std::free(data_);
+      data_ = static_cast<Entry*>(std::calloc(n, sizeof(Entry)));
+      if (!data_) throw std::bad_alloc();
+      size_ = n;
+      stamp_ = 0;
+    }
+    if (++stamp_ == 0) {  // the stamp wrapped: clear once, start again
+      std::memset(static_cast<void*>(data_), 0, size_ * sizeof(Entry));
+      stamp_ = 1;
+    }
+  }
+  double h(size_t e) const { return data_[e].seen == stamp_ ? data_[e].h : kInf; }
+  bool settled(size_t e) const { return data_[e].done == stamp_; }
+  void set(size_t e, double h) {
+    data_[e].h = h;
+    data_[e].seen = stamp_;
+  }
+  void settle(size_t e) { data_[e].done = stamp_; }
+  EdgeValues() = default;
+  EdgeValues(const EdgeValues&) = delete;
+  EdgeValues& operator=(const EdgeValues&) = delete;
+  ~EdgeValues() { std::free(data_); }
+
+ private:
+  Entry* data_ = nullptr;
+  size_t size_ = 0;
+  uint32_t stamp_ = 0;
+};
+
 struct Workspace::Impl {
   Arena arena;
   std::vector<HeapEntry> heap, secondary;  // heap: the start's segments, then paper's layers
-  RadixHeap open, dijkstra;                 // best-first's queue; the heuristic's Dijkstra
+  RadixHeap open{true}, dijkstra{false};    // best-first's queue; the heuristic's Dijkstra
   std::vector<uint32_t> layer;
-  std::vector<double> h;         // distance to the goal: final where settled, else tentative
-  std::vector<uint8_t> settled;  // h[v] final (the reverse Dijkstra took v)
+  // Per directed edge e = (u -> v): the length of the shortest taut continuation to the goal of
+  // a path that arrived at v along e; final where settled (the backward Dijkstra took e), else
+  // tentative.
+  EdgeValues h;
   std::vector<uint8_t> sees_goal;
   std::vector<NodeId> start_nodes, goal_nodes;
   std::vector<Point> chain;  // points of the partial path being expanded, start first
@@ -257,13 +308,19 @@ class Search {
   template <bool kConstrained, class Emit>
   void expand(uint32_t id, bool lazy, Emit&& emit);
   void record(uint32_t id);
-  // The heuristic of best-first: the exact distance to the goal over the tangent graph, by a
-  // reverse Dijkstra advanced only as far as the search asks (h_of: a lower bound until then).
-  [[gnu::always_inline]] inline double h_of(NodeId v) const;
-  // Runs the Dijkstra until v is settled or its frontier passes `need` (always one step at
-  // least); false when the budget stopped it.
-  bool advance(NodeId v, double need);
+  // The heuristic of best-first for a path that arrived at w along directed edge e: the exact
+  // length of the shortest taut continuation to the goal (simplicity aside), by a backward A*
+  // over directed edges (towards the start: key h + |start w|, a consistent estimate) advanced
+  // only as far as the search asks; a lower bound until then. The paper's search uses the
+  // straight-line distance.
+  [[gnu::always_inline]] inline double h_of(EdgeId e, NodeId w) const;
+  double straight_h(NodeId w) const { return map_length(g_.node(w).point(), t_); }
+  double from_start(NodeId w) const { return map_length(s_, g_.node(w).point()); }
+  // Runs the backward search until e (into w) is settled or its lower bound passes `need`
+  // (always one step at least); false when the budget stopped it.
+  bool advance(EdgeId e, NodeId w, double need);
   bool dijkstra_step();
+  // Every edge not settled has key h + |start w| at least this.
   double frontier() const { return RadixHeap::value_of(ws_.dijkstra.last()); }
   void best_first();
   void paper();
@@ -320,19 +377,24 @@ void Search::connect() {
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 
-  // Exact distance to the goal over the tangent graph, ignoring tautness: a consistent h. The
-  // Dijkstra starts here and advances on demand; the length bound needs the optimum first, so
-  // with it the Dijkstra runs to the end.
-  ws_.h.assign(n, kInf);
-  ws_.settled.assign(n, 0);
+  // The heuristic: exact over taut paths, so consistent. Its Dijkstra starts here and advances
+  // on demand; the length bound needs the optimum first, so with it the Dijkstra runs to the end.
   RadixHeap& pq = ws_.dijkstra;
   pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
+    ws_.h.reset(g_.edge_count() * 2);
+    // Seeds: every edge u -> v after which the path can finish at the goal with a taut turn.
     for (NodeId v : ws_.goal_nodes) {
-      const double d = map_length(g_.node(v).point(), t_);
-      if (d < ws_.h[v]) {
-        ws_.h[v] = d;
-        pq.push(RadixHeap::key_of(d), v);
+      const Point pv = g_.node(v).point();
+      const Quadrant qv = g_.node(v).quadrant;
+      const double d = map_length(pv, t_), key = d + from_start(v);
+      for (EdgeId x = g_.first_edge(v); x < g_.end_edge(v); ++x) {
+        if (!taut_turn(g_.node(g_.target(x)).point(), pv, t_, qv)) continue;
+        const EdgeId e = g_.reverse(x);
+        if (d < ws_.h.h(e)) {
+          ws_.h.set(e, d);
+          pq.push(RadixHeap::key_of(key), e);
+        }
       }
     }
     if (c_.max_length_ratio > 0) {
@@ -343,8 +405,14 @@ void Search::connect() {
       }
       if (stopped_) return;
       double best = sees_directly_ ? map_length(s_, t_) : kInf;
-      for (NodeId v : ws_.start_nodes)
-        best = std::min(best, map_length(s_, g_.node(v).point()) + ws_.h[v]);
+      for (NodeId v : ws_.start_nodes) {
+        const Point pv = g_.node(v).point();
+        const double sv = map_length(s_, pv);
+        if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant))
+          best = std::min(best, sv + map_length(pv, t_));
+        const auto [b, e] = g_.taut_range(s_, v);
+        for (EdgeId f = b; f < e; ++f) best = std::min(best, sv + g_.length(f) + ws_.h.h(f));
+      }
       bound_ = best * c_.max_length_ratio * (1 + 1e-12);
     }
   }
@@ -354,17 +422,21 @@ bool Search::dijkstra_step() {
   RadixHeap& pq = ws_.dijkstra;
   while (!pq.empty()) {
     if (stop_now()) return false;
-    const RadixHeap::Entry top = pq.pop();
-    const NodeId u = top.id;
-    const double d = RadixHeap::value_of(top.key);
-    if (ws_.settled[u] || d > ws_.h[u]) continue;
-    ws_.settled[u] = 1;
-    for (EdgeId e = g_.first_edge(u); e < g_.end_edge(u); ++e) {
-      const NodeId v = g_.target(e);
-      const double nd = d + g_.length(e);
-      if (nd < ws_.h[v]) {
-        ws_.h[v] = nd;
-        pq.push(RadixHeap::key_of(nd), v);
+    const EdgeId f = pq.pop().id;
+    // The first time f comes out its h is final (the estimate is consistent); later entries
+    // of f are stale.
+    if (ws_.h.settled(f)) continue;
+    ws_.h.settle(f);
+    // f = v -> w; the edges e = u -> v with f a taut successor are the reverses of the
+    // successors of w -> v, and continue along f. They all end at v.
+    const double nd = ws_.h.h(f) + g_.length(f);
+    const EdgeId r = g_.reverse(f);
+    const uint64_t key = RadixHeap::key_of(nd + from_start(g_.target(r)));
+    for (EdgeId x = g_.succ_begin(r); x < g_.succ_end(r); ++x) {
+      const EdgeId e = g_.reverse(x);
+      if (nd < ws_.h.h(e)) {
+        ws_.h.set(e, nd);
+        pq.push(key, e);
       }
     }
     return true;
@@ -372,20 +444,23 @@ bool Search::dijkstra_step() {
   return false;
 }
 
-bool Search::advance(NodeId v, double need) {
+bool Search::advance(EdgeId e, NodeId w, double need) {
+  const double limit = need + from_start(w);
   do {
     if (!dijkstra_step()) return !stopped_;
-  } while (!ws_.settled[v] && frontier() <= need);
+  } while (!ws_.h.settled(e) && frontier() <= limit);
   return true;
 }
 
-double Search::h_of(NodeId v) const {
-  if (opt_.search != SearchKind::best) return map_length(g_.node(v).point(), t_);
-  if (ws_.settled[v]) return ws_.h[v];
-  // Not taken yet: at least the frontier (every node left is that far), and at least the
-  // straight line; infinite once the Dijkstra is over (v cannot reach the goal).
-  if (ws_.dijkstra.empty()) return kInf;
-  return std::max(frontier(), map_length(g_.node(v).point(), t_));
+double Search::h_of(EdgeId e, NodeId w) const {
+  if (opt_.search != SearchKind::best) return straight_h(w);
+  if (ws_.h.settled(e)) return ws_.h.h(e);
+  // Not taken yet: at least the frontier less |start w|, and at least the straight line;
+  // infinite once the search is over, or for a dead end: no taut successor and no taut turn to
+  // the goal (which would have set h).
+  if (ws_.dijkstra.empty() || (g_.succ_begin(e) == g_.succ_end(e) && ws_.h.h(e) == kInf))
+    return kInf;
+  return std::max(frontier() - from_start(w), straight_h(w));
 }
 
 void Search::load_chain(uint32_t id) {
@@ -494,7 +569,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
   }
   for (EdgeId f = b; f < e; ++f) {
     const NodeId w = g_.target(f);
-    const double hw = h_of(w);
+    const double hw = h_of(f, w);
     if (hw == kInf) continue;
     const double gw = pp.g + g_.length(f);
     if (gw + hw > bound_) continue;
@@ -543,17 +618,23 @@ void Search::best_first() {
     const RadixHeap::Entry entry = open.pop();
     const uint32_t top = entry.id;
     const PartialPath& pp = ws_.arena[top];
-    if (pp.vertex != kGoal && !ws_.settled[pp.vertex]) {
-      // Its f was a lower bound: advance the heuristic, then queue it again with a better one
-      // (the same order as an eager Dijkstra: equal f, smaller id first).
-      if (!advance(pp.vertex, RadixHeap::value_of(entry.key) - pp.g)) return;
-      const double h = h_of(pp.vertex);
-      if (h != kInf) open.push(RadixHeap::key_of(pp.g + h), top);
-      continue;
-    }
-    if (pp.vertex != kGoal && RadixHeap::key_of(pp.g + ws_.h[pp.vertex]) > entry.key) {
-      open.push(RadixHeap::key_of(pp.g + ws_.h[pp.vertex]), top);
-      continue;
+    // A path's f may be a lower bound (its edge not settled when it was queued, or a segment
+    // from the start, which has no edge yet and is expanded as it is): advance the heuristic
+    // and queue it again with the better value (the order of an eager Dijkstra: equal f,
+    // smaller id first). Complete paths have no in-edge and an exact f.
+    if (pp.in_edge != kNone) {
+      const EdgeId e = pp.in_edge;
+      if (!ws_.h.settled(e)) {
+        if (!advance(e, pp.vertex, RadixHeap::value_of(entry.key) - pp.g)) return;
+        const double h = h_of(e, pp.vertex);
+        if (h != kInf) open.push(RadixHeap::key_of(pp.g + h), top);
+        continue;
+      }
+      const uint64_t exact = RadixHeap::key_of(pp.g + ws_.h.h(e));
+      if (exact > entry.key) {
+        open.push(exact, top);
+        continue;
+      }
     }
     if (!last_segment_simple(top)) continue;
     if (ws_.arena[top].vertex == kGoal) {
@@ -649,8 +730,7 @@ void Search::run() {
   // Segments from the start: to every node it sees tangentially, and straight to the goal.
   ws_.chain.assign(1, s_);
   for (NodeId v : ws_.start_nodes) {
-    const double hv = h_of(v);
-    if (hv == kInf) continue;
+    const double hv = straight_h(v);  // a lower bound for best-first too
     const Point pv = g_.node(v).point();
     const double gv = map_length(s_, pv);
     if (gv + hv > bound_ || !segment_allowed(s_, pv)) continue;

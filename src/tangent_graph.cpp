@@ -195,7 +195,35 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
   for (size_t u = 0; u < n; ++u)
     for (EdgeId e = g.offsets_[u]; e < g.offsets_[u + 1]; ++e)
       g.lengths_[e] = map_length(g.nodes_[u].point(), g.nodes_[g.targets_[e]].point());
+  g.derive_reverse(1);
   return g;
+}
+
+void TangentGraph::derive_reverse(unsigned threads) {
+  const size_t n = nodes_.size();
+  // Each list's edge ids ordered by target, then a binary search for the source.
+  std::vector<EdgeId> by_target(targets_.size());
+  for (EdgeId e = 0; e < by_target.size(); ++e) by_target[e] = e;
+  parallel_for(n, threads, [&](size_t u, unsigned) {
+    std::sort(by_target.begin() + offsets_[u], by_target.begin() + offsets_[u + 1],
+              [&](EdgeId a, EdgeId b) { return targets_[a] < targets_[b]; });
+  });
+  reverse_.assign(targets_.size(), 0);
+  std::atomic<bool> missing{false};
+  parallel_for(n, threads, [&](size_t u, unsigned) {
+    for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
+      const NodeId v = targets_[e];
+      const auto first = by_target.begin() + offsets_[v], last = by_target.begin() + offsets_[v + 1];
+      const auto it = std::lower_bound(first, last, NodeId(u),
+                                       [&](EdgeId x, NodeId key) { return targets_[x] < key; });
+      if (it == last || targets_[*it] != u) {
+        missing = true;
+      } else {
+        reverse_[e] = *it;
+      }
+    }
+  });
+  if (missing) throw std::invalid_argument("graph has an edge without its reverse");
 }
 
 void TangentGraph::finish(unsigned threads) {
@@ -237,6 +265,7 @@ void TangentGraph::finish(unsigned threads) {
       succ_[2 * size_t{e} + 1] = en;
     }
   });
+  derive_reverse(threads);
 }
 
 TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) {

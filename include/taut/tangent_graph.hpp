@@ -79,6 +79,10 @@ class TangentGraph {
   /// [succ_begin(e), succ_end(e)), every one w with u -> v -> w a taut turn.
   EdgeId succ_begin(EdgeId e) const { return succ_[2 * size_t{e}]; }
   EdgeId succ_end(EdgeId e) const { return succ_[2 * size_t{e} + 1]; }
+  /// The directed edge v -> u of e = (u -> v). A turn u -> v -> w is taut exactly when
+  /// w -> v -> u is, so the edges e with f among their successors are the reverses of the
+  /// successors of reverse(f) (the search's backward Dijkstra over directed edges uses this).
+  EdgeId reverse(EdgeId e) const { return reverse_[e]; }
   /// Taut successor range at node v for a path arriving from point `from` (any point with a
   /// tangent segment to v, such as a query's start).
   std::pair<EdgeId, EdgeId> taut_range(Point from, NodeId v) const;
@@ -93,6 +97,8 @@ class TangentGraph {
   // the node lookup.
   void init_geometry(const Grid& grid);
   void finish(unsigned threads);  // sorts the lists, derives lengths and successor ranges
+  // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
+  void derive_reverse(unsigned threads);
 
   Grid grid_;
   LineOfSight los_;
@@ -103,6 +109,7 @@ class TangentGraph {
   std::vector<NodeId> targets_;
   std::vector<double> lengths_;
   std::vector<EdgeId> succ_;
+  std::vector<EdgeId> reverse_;
   std::vector<uint32_t> word_prefix_;  // corners before each word of the corner plane
 };
 
