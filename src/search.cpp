@@ -307,6 +307,14 @@ class Search {
   // kConstrained false compiles every extra-constraint test out: the default query pays nothing.
   template <bool kConstrained, class Emit>
   void expand(uint32_t id, bool lazy, Emit&& emit);
+  template <class Emit>
+  void expand_any(uint32_t id, bool lazy, Emit&& emit) {
+    if (constrained_) {
+      expand<true>(id, lazy, emit);
+    } else {
+      expand<false>(id, lazy, emit);
+    }
+  }
   void record(uint32_t id);
   // The heuristic of best-first for a path that arrived at w along directed edge e: the exact
   // length of the shortest taut continuation to the goal (simplicity aside), by a backward A*
@@ -645,11 +653,7 @@ void Search::best_first() {
       }
       continue;
     }
-    if (constrained_) {
-      expand<true>(top, true, push);
-    } else {
-      expand<false>(top, true, push);
-    }
+    expand_any(top, true, push);
   }
   res_.status = Status::exhausted;
 }
@@ -667,6 +671,7 @@ void Search::paper() {
       std::nth_element(cand.begin(), cand.begin() + width, cand.end(),
                        [](const HeapEntry& a, const HeapEntry& b) { return b < a; });
       for (size_t i = width; i < cand.size(); ++i) {
+        if (stop_now()) return;  // a layer's leftovers can be millions: keep to the budget
         secondary.push_back(cand[i]);
         std::push_heap(secondary.begin(), secondary.end());
       }
@@ -696,6 +701,7 @@ void Search::paper() {
     return;
   }
   fill(candidates);
+  if (stopped_) return;
   while (!layer.empty()) {
     candidates.clear();
     for (const uint32_t id : layer) {
@@ -707,17 +713,14 @@ void Search::paper() {
           candidates.push_back({f, child});
         }
       };
-      if (constrained_) {
-        expand<true>(id, false, take);
-      } else {
-        expand<false>(id, false, take);
-      }
+      expand_any(id, false, take);
       if (res_.paths.size() >= want_) {
         res_.status = Status::k_reached;
         return;
       }
     }
     fill(candidates);
+    if (stopped_) return;
   }
   res_.status = Status::exhausted;
 }

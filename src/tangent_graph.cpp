@@ -275,7 +275,8 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   const size_t n = g.nodes_.size();
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, threads);
+  // As many as parallel_for uses, before anything is allocated per thread.
+  threads = unsigned(std::clamp<size_t>(threads, 1, std::max<size_t>(1, n / 64)));
   std::vector<VisibilityScanner::ScanBuffer> buffers(threads);
   // Every edge is found once, from its upper end (or its left end when horizontal): a
   // non-horizontal edge joins two corners of the same type t, and from the upper one it lies in
