@@ -37,6 +37,7 @@ struct PyPath {
   py::array_t<double> waypoints;
   py::object waypoints_world;  // None without a frame
   double length = 0;
+  double found_ms = 0;
 };
 
 struct PyResult {
@@ -151,6 +152,7 @@ PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal,
     pp.waypoints = points_array(p.points, nullptr);
     pp.waypoints_world = frame ? py::object(points_array(p.points, frame)) : py::none();
     pp.length = p.length;
+    pp.found_ms = p.found_ms;
     out.paths.push_back(std::move(pp));
   }
   out.stats["connect_ms"] = r.stats.connect_ms;
@@ -282,6 +284,8 @@ PYBIND11_MODULE(taut, m) {
       .def_readonly("waypoints_world", &PyPath::waypoints_world,
                     "N x 2 float64 array in metres when the map has a world frame, else None")
       .def_readonly("length", &PyPath::length, "length in map units (cells)")
+      .def_readonly("found_ms", &PyPath::found_ms,
+                    "milliseconds from the start of the query until the search found it")
       .def("__len__", [](const PyPath& p) { return p.waypoints.shape(0); })
       .def("__repr__", [](const PyPath& p) {
         return "<taut.Path length " + std::to_string(p.length) + ", " +

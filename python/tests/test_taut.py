@@ -41,6 +41,11 @@ def assert_same(result, answer):
             np.testing.assert_allclose(path.waypoints_world, want["waypoints_world"], atol=1e-9)
         else:
             assert path.waypoints_world is None
+    # found_ms: when the search found each path; `best` finds them in rank order
+    found = [p.found_ms for p in result.paths]
+    assert all(t >= 0 for t in found)
+    if answer["search"] == "best":
+        assert found == sorted(found)
 
 
 @pytest.fixture(scope="module")
