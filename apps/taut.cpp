@@ -331,7 +331,7 @@ void add_paths_command(CLI::App& app, PathsCommand& c) {
       ->type_name("MS")
       ->default_str("10000");
   cmd->add_option("--max-partial", c.max_partial,
-                  "Cap on stored partial paths (about 56 bytes each)")
+                  "Cap on stored partial paths (about 60 bytes each)")
       ->type_name("N")
       ->default_str("10000000");
   cmd->add_option("--max-turn", c.max_turn,

@@ -195,35 +195,37 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
   for (size_t u = 0; u < n; ++u)
     for (EdgeId e = g.offsets_[u]; e < g.offsets_[u + 1]; ++e)
       g.lengths_[e] = map_length(g.nodes_[u].point(), g.nodes_[g.targets_[e]].point());
-  g.derive_reverse(1);
+  g.derive_reverse();
   return g;
 }
 
-void TangentGraph::derive_reverse(unsigned threads) {
-  const size_t n = nodes_.size();
-  // Each list's edge ids ordered by target, then a binary search for the source.
-  std::vector<EdgeId> by_target(targets_.size());
-  for (EdgeId e = 0; e < by_target.size(); ++e) by_target[e] = e;
-  parallel_for(n, threads, [&](size_t u, unsigned) {
-    std::sort(by_target.begin() + offsets_[u], by_target.begin() + offsets_[u + 1],
-              [&](EdgeId a, EdgeId b) { return targets_[a] < targets_[b]; });
-  });
-  reverse_.assign(targets_.size(), 0);
-  std::atomic<bool> missing{false};
-  parallel_for(n, threads, [&](size_t u, unsigned) {
+void TangentGraph::derive_reverse() {
+  // Two counting-sort passes, no comparisons: `in` holds each node's in-edges by ascending
+  // source, `out` its out-edges by ascending target. With symmetric neighbour sets the i-th
+  // entries of a node's two lists join it to the same neighbour w: (u -> w) and (w -> u).
+  const size_t n = nodes_.size(), m = targets_.size();
+  const auto missing = [] {
+    return std::invalid_argument("graph has an edge without its reverse");
+  };
+  std::vector<EdgeId> start(n + 1, 0);
+  for (EdgeId e = 0; e < m; ++e) ++start[targets_[e] + 1];
+  for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  if (start != offsets_) throw missing();  // an in-degree differs from the out-degree
+  std::vector<EdgeId> in(m), out(m), cursor(start.begin(), start.end() - 1);
+  std::vector<NodeId> in_source(m);
+  for (size_t u = 0; u < n; ++u)
     for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
-      const NodeId v = targets_[e];
-      const auto first = by_target.begin() + offsets_[v], last = by_target.begin() + offsets_[v + 1];
-      const auto it = std::lower_bound(first, last, NodeId(u),
-                                       [&](EdgeId x, NodeId key) { return targets_[x] < key; });
-      if (it == last || targets_[*it] != u) {
-        missing = true;
-      } else {
-        reverse_[e] = *it;
-      }
+      const EdgeId at = cursor[targets_[e]]++;
+      in[at] = e;
+      in_source[at] = NodeId(u);
     }
-  });
-  if (missing) throw std::invalid_argument("graph has an edge without its reverse");
+  std::copy(offsets_.begin(), offsets_.end() - 1, cursor.begin());
+  for (EdgeId at = 0; at < m; ++at) out[cursor[in_source[at]]++] = in[at];
+  reverse_.assign(m, 0);
+  for (EdgeId j = 0; j < m; ++j) {
+    if (targets_[out[j]] != in_source[j]) throw missing();
+    reverse_[out[j]] = in[j];
+  }
 }
 
 void TangentGraph::finish(unsigned threads) {
@@ -265,7 +267,7 @@ void TangentGraph::finish(unsigned threads) {
       succ_[2 * size_t{e} + 1] = en;
     }
   });
-  derive_reverse(threads);
+  derive_reverse();
 }
 
 TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) {

@@ -2,6 +2,7 @@
 // all-pairs reference, the paper's node counts, and the taut-successor ranges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "reference.hpp"
@@ -152,6 +153,62 @@ TEST(TangentGraph, SuccessorRangesAreExactlyTheTautTurns) {
           ASSERT_EQ(in_range, taut) << name;
         }
       }
+  }
+}
+
+// reverse(e) is the same edge the other way, from every way a graph is made; the backward search
+// of best-first relies on it and on the symmetry of taut turns.
+TEST(TangentGraph, ReverseEdgesAndSymmetricTurns) {
+  for (const char* name : {"Berlin_1_256", "random-64-64-20", "room-64-64-8"}) {
+    const Grid grid = load(name);
+    const TangentGraph built = TangentGraph::build(grid);
+    const TangentGraph ref = test::build_reference(grid);
+    const TangentGraph parts = TangentGraph::from_parts(
+        grid, std::vector<Node>(built.nodes().begin(), built.nodes().end()),
+        std::vector<EdgeId>(built.offsets().begin(), built.offsets().end()),
+        std::vector<NodeId>(built.targets().begin(), built.targets().end()),
+        std::vector<EdgeId>(built.successor_ranges().begin(), built.successor_ranges().end()));
+    for (const TangentGraph* g : {&built, &ref, &parts})
+      for (NodeId u = 0; u < g->node_count(); ++u)
+        for (EdgeId e = g->first_edge(u); e < g->end_edge(u); ++e) {
+          const EdgeId r = g->reverse(e);
+          const NodeId v = g->target(e);
+          ASSERT_TRUE(r >= g->first_edge(v) && r < g->end_edge(v)) << name;
+          ASSERT_EQ(g->target(r), u) << name;
+          ASSERT_EQ(g->reverse(r), e) << name;
+          // u -> v -> w taut exactly when w -> v -> u is.
+          for (EdgeId f = g->succ_begin(e); f < g->succ_end(e); ++f) {
+            const EdgeId back = g->reverse(f);
+            ASSERT_TRUE(r >= g->succ_begin(back) && r < g->succ_end(back)) << name;
+          }
+        }
+  }
+}
+
+TEST(TangentGraph, FromPartsRejectsAnEdgeWithoutItsReverse) {
+  // A loaded graph whose lists are consistent in every size and index but not symmetric.
+  const Grid grid = load("room-64-64-8");
+  const TangentGraph g = TangentGraph::build(grid);
+  std::vector<Node> nodes(g.nodes().begin(), g.nodes().end());
+  std::vector<EdgeId> offsets(g.offsets().begin(), g.offsets().end());
+  std::vector<NodeId> targets(g.targets().begin(), g.targets().end());
+  std::vector<EdgeId> succ(g.successor_ranges().begin(), g.successor_ranges().end());
+  // Point node 0's first edge at another neighbour of its target: the degrees still agree but
+  // the neighbour sets no longer do.
+  ASSERT_GT(g.end_edge(0), g.first_edge(0));
+  NodeId other = 0;
+  for (NodeId v = 1; v < g.node_count() && other == 0; ++v)
+    if (std::find(targets.begin() + offsets[0], targets.begin() + offsets[1], v) ==
+        targets.begin() + offsets[1])
+      other = v;
+  ASSERT_NE(other, 0u);
+  targets[offsets[0]] = other;
+  for (EdgeId e = 0; e < succ.size() / 2; ++e) succ[2 * e] = succ[2 * e + 1] = offsets[targets[e]];
+  try {
+    (void)TangentGraph::from_parts(grid, nodes, offsets, targets, succ);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reverse"), std::string::npos) << e.what();
   }
 }
 

@@ -98,7 +98,7 @@ class TangentGraph {
   void init_geometry(const Grid& grid);
   void finish(unsigned threads);  // sorts the lists, derives lengths and successor ranges
   // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
-  void derive_reverse(unsigned threads);
+  void derive_reverse();
 
   Grid grid_;
   LineOfSight los_;
