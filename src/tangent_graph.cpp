@@ -228,16 +228,20 @@ void TangentGraph::derive_reverse() {
   }
 }
 
-void TangentGraph::finish(unsigned threads) {
-  const size_t n = nodes_.size();
-  lengths_.resize(targets_.size());
-  succ_.resize(2 * targets_.size());
+void TangentGraph::finish(unsigned threads, bool paired) {
+  const size_t n = nodes_.size(), m = targets_.size();
+  lengths_.resize(m);
+  succ_.resize(2 * m);
+  // With `paired`, where each edge lands when its list is sorted goes to succ_[0, m) until the
+  // successor ranges are derived (no fresh pages: on this VM a page fault costs ~20 us).
+  EdgeId* const moved = succ_.data();
   // Sort each list by angle around its node (the half of the angular order precomputed), then
   // derive lengths; then, with every list sorted, the successor range of each directed edge.
   struct Key {
     int half;
     Point d;
     NodeId v;
+    EdgeId from;  // index before the sort
   };
   std::vector<std::vector<Key>> scratch(std::max(1u, threads));
   parallel_for(n, threads, [&](size_t u, unsigned worker) {
@@ -247,7 +251,7 @@ void TangentGraph::finish(unsigned threads) {
     keys.clear();
     for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
       const Point d = nodes_[targets_[e]].point() - pu;
-      keys.push_back({order.half(d), d, targets_[e]});
+      keys.push_back({order.half(d), d, targets_[e], e});
     }
     std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
       if (a.half != b.half) return a.half < b.half;
@@ -258,8 +262,18 @@ void TangentGraph::finish(unsigned threads) {
     for (size_t i = 0; i < keys.size(); ++i) {
       targets_[offsets_[u] + i] = keys[i].v;
       lengths_[offsets_[u] + i] = 0.5 * std::sqrt(double(dot(keys[i].d, keys[i].d)));
+      if (paired) moved[keys[i].from] = offsets_[u] + EdgeId(i);
     }
   });
+  if (paired) {
+    // Each list was only permuted within its node's range; the reverses in new positions go to
+    // succ_[m, 2m) first, as reverse_ holds the old ones.
+    EdgeId* const fresh = succ_.data() + m;
+    parallel_for(n, threads, [&](size_t u, unsigned) {
+      for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) fresh[moved[e]] = moved[reverse_[e]];
+    });
+    std::copy(fresh, fresh + m, reverse_.begin());
+  }
   parallel_for(n, threads, [&](size_t u, unsigned) {
     for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
       const auto [b, en] = taut_range(nodes_[u].point(), targets_[e]);
@@ -267,7 +281,7 @@ void TangentGraph::finish(unsigned threads) {
       succ_[2 * size_t{e} + 1] = en;
     }
   });
-  derive_reverse();
+  if (!paired) derive_reverse();
 }
 
 TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) {
@@ -305,12 +319,16 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   for (size_t u = 0; u < n; ++u) g.offsets_[u + 1] = g.offsets_[u] + degree[u];
   g.targets_.resize(g.offsets_.back());
   std::vector<EdgeId> fill(g.offsets_.begin(), g.offsets_.end() - 1);
+  g.reverse_.resize(g.targets_.size());  // each edge's reverse, as made here (finish sorts)
   for (size_t u = 0; u < n; ++u)
     for (NodeId v : lower[u]) {
-      g.targets_[fill[u]++] = v;
-      g.targets_[fill[v]++] = NodeId(u);
+      const EdgeId a = fill[u]++, b = fill[v]++;
+      g.targets_[a] = v;
+      g.targets_[b] = NodeId(u);
+      g.reverse_[a] = b;
+      g.reverse_[b] = a;
     }
-  g.finish(threads);
+  g.finish(threads, true);
   return g;
 }
 

@@ -96,7 +96,9 @@ class TangentGraph {
   // Sets the grid and everything derived from its cells alone: predicates, scanner, regions,
   // the node lookup.
   void init_geometry(const Grid& grid);
-  void finish(unsigned threads);  // sorts the lists, derives lengths and successor ranges
+  // Sorts the lists, derives lengths, successor ranges and reverses (with `paired`, reverse_
+  // already holds each edge's reverse before the sort, as the builder made them).
+  void finish(unsigned threads, bool paired = false);
   // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
   void derive_reverse();
 
