@@ -5,7 +5,7 @@ Takes every row of BASE/runs.tsv except those of the given methods, and those me
 NEW/runs.tsv (for example: the baselines from a long run, the tangent searches rerun after a
 change to them). Both runs must have the same maps, pairs, K values and limits. Writes
 OUT/runs.tsv with both runs' header comments (the first run's as they are, the second's
-prefixed "run 2: "), and OUT/graphs.tsv from NEW; then run
+prefixed "run 2: "), and OUT/graphs.tsv from NEW (what NEW left out, "-", from BASE); then run
 `taut-bench summarize OUT`.
 """
 import argparse
@@ -67,9 +67,20 @@ def main():
         f.write("\t".join(bh) + "\n")
         for r in rows:
             f.write("\t".join(r) + "\n")
-    with open(os.path.join(a.new, "graphs.tsv"), encoding="utf-8") as src, \
-            open(os.path.join(a.out, "graphs.tsv"), "w", encoding="utf-8") as dst:
-        dst.write(src.read())
+    # Table I: the second run's rows, with the columns it did not fill ("-": the structures of
+    # methods it did not run) taken from the first run.
+    gc, gh, grows = read(os.path.join(a.new, "graphs.tsv"))
+    _, bgh, bgrows = read(os.path.join(a.base, "graphs.tsv"))
+    if gh != bgh:
+        sys.exit("merge_runs.py: the two graphs.tsv have different columns")
+    base_rows = {r[0]: r for r in bgrows}
+    with open(os.path.join(a.out, "graphs.tsv"), "w", encoding="utf-8") as f:
+        for c in gc:
+            f.write("# %s\n" % c)
+        f.write("\t".join(gh) + "\n")
+        for r in grows:
+            old = base_rows.get(r[0], r)
+            f.write("\t".join(v if v != "-" else old[i] for i, v in enumerate(r)) + "\n")
     print("merge_runs.py: wrote %s (%d rows)" % (os.path.join(a.out, "runs.tsv"), len(rows)))
 
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -47,6 +48,14 @@ struct AngleLess {
     const int ha = half(a), hb = half(b);
     if (ha != hb) return ha < hb;
     return cross(a, b) > 0;
+  }
+  // The order of an adjacency list: by angle, collinear targets nearer first.
+  bool list_less(Point a, Point b) const {
+    const int ha = half(a), hb = half(b);
+    if (ha != hb) return ha < hb;
+    const int64_t c = cross(a, b);
+    if (c != 0) return c > 0;
+    return dot(a, a) < dot(b, b);
   }
 };
 
@@ -200,32 +209,38 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
 }
 
 void TangentGraph::derive_reverse() {
-  // Two counting-sort passes, no comparisons: `in` holds each node's in-edges by ascending
-  // source, `out` its out-edges by ascending target. With symmetric neighbour sets the i-th
-  // entries of a node's two lists join it to the same neighbour w: (u -> w) and (w -> u).
+  // Each edge u -> v with u < v looks for u in v's list by the list's own angular order: no
+  // memory beyond the result (on this VM a fresh page costs ~20 us, more than the search).
   const size_t n = nodes_.size(), m = targets_.size();
   const auto missing = [] {
-    return std::invalid_argument("graph has an edge without its reverse");
+    return std::invalid_argument(
+        "graph has an edge without its reverse (or a list not in angular order)");
   };
-  std::vector<EdgeId> start(n + 1, 0);
-  for (EdgeId e = 0; e < m; ++e) ++start[targets_[e] + 1];
-  for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
-  if (start != offsets_) throw missing();  // an in-degree differs from the out-degree
-  std::vector<EdgeId> in(m), out(m), cursor(start.begin(), start.end() - 1);
-  std::vector<NodeId> in_source(m);
-  for (size_t u = 0; u < n; ++u)
+  constexpr EdgeId kUnset = std::numeric_limits<EdgeId>::max();
+  reverse_.assign(m, kUnset);
+  for (size_t u = 0; u < n; ++u) {
+    const Point pu = nodes_[u].point();
     for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
-      const EdgeId at = cursor[targets_[e]]++;
-      in[at] = e;
-      in_source[at] = NodeId(u);
+      const NodeId v = targets_[e];
+      if (v < u) continue;  // found from the other end
+      const Point pv = nodes_[v].point(), d = pu - pv;
+      const AngleLess order{-nodes_[v].quadrant.dir()};
+      EdgeId lo = offsets_[v], hi = offsets_[v + 1];
+      while (lo < hi) {
+        const EdgeId mid = lo + (hi - lo) / 2;
+        if (order.list_less(nodes_[targets_[mid]].point() - pv, d)) {
+          lo = mid + 1;
+        } else {
+          hi = mid;
+        }
+      }
+      if (lo == offsets_[v + 1] || targets_[lo] != u || reverse_[lo] != kUnset) throw missing();
+      reverse_[e] = lo;
+      reverse_[lo] = e;
     }
-  std::copy(offsets_.begin(), offsets_.end() - 1, cursor.begin());
-  for (EdgeId at = 0; at < m; ++at) out[cursor[in_source[at]]++] = in[at];
-  reverse_.assign(m, 0);
-  for (EdgeId j = 0; j < m; ++j) {
-    if (targets_[out[j]] != in_source[j]) throw missing();
-    reverse_[out[j]] = in[j];
   }
+  for (EdgeId e = 0; e < m; ++e)
+    if (reverse_[e] == kUnset) throw missing();
 }
 
 void TangentGraph::finish(unsigned threads, bool paired) {
@@ -257,7 +272,7 @@ void TangentGraph::finish(unsigned threads, bool paired) {
       if (a.half != b.half) return a.half < b.half;
       const int64_t c = cross(a.d, b.d);
       if (c != 0) return c > 0;
-      return dot(a.d, a.d) < dot(b.d, b.d);  // collinear: nearer first
+      return dot(a.d, a.d) < dot(b.d, b.d);  // collinear: nearer first (AngleLess::list_less)
     });
     for (size_t i = 0; i < keys.size(); ++i) {
       targets_[offsets_[u] + i] = keys[i].v;
