@@ -225,15 +225,23 @@ void TangentGraph::derive_reverse() {
       if (v < u) continue;  // found from the other end
       const Point pv = nodes_[v].point(), d = pu - pv;
       const AngleLess order{-nodes_[v].quadrant.dir()};
-      EdgeId lo = offsets_[v], hi = offsets_[v + 1];
-      while (lo < hi) {
-        const EdgeId mid = lo + (hi - lo) / 2;
-        if (order.list_less(nodes_[targets_[mid]].point() - pv, d)) {
-          lo = mid + 1;
-        } else {
-          hi = mid;
-        }
+      const int hd = order.half(d);
+      const int64_t dd = dot(d, d);
+      // list_less(a, d) without branches, and a branch-free lower bound: the comparisons of a
+      // binary search are unpredictable, and mispredictions were most of its cost.
+      const auto before = [&](EdgeId x) {
+        const Point a = nodes_[targets_[x]].point() - pv;
+        const int ha = order.half(a);
+        const int64_t c = cross(a, d);
+        return (ha < hd) | ((ha == hd) & ((c > 0) | ((c == 0) & (dot(a, a) < dd))));
+      };
+      EdgeId lo = offsets_[v], len = offsets_[v + 1] - offsets_[v];
+      while (len > 1) {
+        const EdgeId half = len / 2;
+        lo = before(lo + half - 1) ? lo + half : lo;
+        len -= half;
       }
+      if (len == 1 && before(lo)) ++lo;
       if (lo == offsets_[v + 1] || targets_[lo] != u || reverse_[lo] != kUnset) throw missing();
       reverse_[e] = lo;
       reverse_[lo] = e;
