@@ -105,9 +105,9 @@ TEST(Limits, TimeLimitHolds) {
   }
 }
 
-// On a big dense graph the exact heuristic (a reverse Dijkstra over every edge) takes longer than
-// a short limit: 126 ms here (76 thousand nodes, 2.9 million edges) against a limit of 5 ms.
-// The limit covers it too.
+// On a big dense graph the exact heuristic (a backward search over every directed edge) can take
+// longer than a short limit: it once took 126 ms here (76 thousand nodes, 2.9 million edges)
+// against a limit of 5 ms, and allocating its values once overran it too. The limit covers it.
 TEST(Limits, TimeLimitCoversTheHeuristic) {
   Grid grid = test::random_grid(512, 512, 0.1, 7);
   grid.set_blocked(0, 0, false);

@@ -3,7 +3,8 @@
 // Implements and extends: Z. Yao, W. Wang, "An efficient tangent based topologically distinctive
 // path finding for grid maps". Two searches over partial taut paths on the tangent graph:
 //  - SearchKind::paper: the paper's breadth-first search with priority limitation (Algorithm 11);
-//  - SearchKind::best: best-first with an exact, consistent heuristic: complete paths come out in
+//  - SearchKind::best: best-first with an exact, consistent heuristic (the shortest taut
+//    continuation to the goal per directed edge, docs/search.md): complete paths come out in
 //    non-decreasing length, so the result is exactly the K shortest homotopy classes of simple taut
 //    paths, the first one optimal.
 #pragma once
@@ -76,7 +77,8 @@ struct QueryOptions {
 
 /// @brief Counters of one query.
 struct QueryStats {
-  double connect_ms = 0;  ///< visibility of start and goal, reachability, heuristic
+  double connect_ms = 0;  ///< visibility of start and goal, reachability (and, with a length
+                          ///< bound, the whole heuristic; else it advances during the search)
   double search_ms = 0;
   uint64_t expansions = 0;        ///< partial paths taken from the queue and extended
   size_t peak_partial_paths = 0;  ///< partial paths stored at the end (the arena only grows)
