@@ -299,6 +299,12 @@ const Bundled kBundled[] = {
 
 class BundledMaps : public ::testing::TestWithParam<Bundled> {};
 
+// "MAP scenario line N: start (x,y) goal (x,y)", for failure messages.
+std::string describe(const char* map, const io::ScenarioProblem& pr) {
+  return std::string(map) + " scenario line " + std::to_string(pr.line) + ": start " +
+         cell(pr.start) + " goal " + cell(pr.goal);
+}
+
 TEST_P(BundledMaps, AnswersVerifyAndTheFirstIsOptimal) {
   const std::string dir = TAUT_DATA_DIR;
   const Grid grid = io::read_movingai_map(dir + "/maps/" + GetParam().map + ".map");
@@ -312,9 +318,7 @@ TEST_P(BundledMaps, AnswersVerifyAndTheFirstIsOptimal) {
   const size_t count = 24 * scale(), step = std::max<size_t>(1, problems.size() / count);
   for (size_t i = 0; i < problems.size(); i += step) {
     const io::ScenarioProblem& pr = problems[i];
-    const std::string what = std::string(GetParam().map) + " scenario line " +
-                             std::to_string(pr.line) + ": start " + cell(pr.start) + " goal " +
-                             cell(pr.goal);
+    const std::string what = describe(GetParam().map, pr);
     const double optimum = vg.shortest(pr.start, pr.goal);
     for (SearchKind kind : {SearchKind::best, SearchKind::paper}) {
       const QueryResult r = query(graph, pr.start, pr.goal, 20, kind, kBundledCap);
@@ -347,9 +351,7 @@ TEST_P(BundledMaps, BestKOneHundredIsThePrefixOfTwoHundred) {
   const size_t count = 4, step = std::max<size_t>(1, problems.size() / count);
   for (size_t i = step / 2; i < problems.size(); i += step) {
     const io::ScenarioProblem& pr = problems[i];
-    const std::string what = std::string(GetParam().map) + " scenario line " +
-                             std::to_string(pr.line) + ": start " + cell(pr.start) + " goal " +
-                             cell(pr.goal);
+    const std::string what = describe(GetParam().map, pr);
     const QueryResult a = query(graph, pr.start, pr.goal, 100, SearchKind::best, kBundledCap);
     const QueryResult b = query(graph, pr.start, pr.goal, 200, SearchKind::best, kBundledCap);
     const VerifyReport v = verify_answer(grid, pr.start, pr.goal, b.paths);
@@ -361,8 +363,8 @@ TEST_P(BundledMaps, BestKOneHundredIsThePrefixOfTwoHundred) {
   }
 }
 
-// The heuristic's Dijkstra advances only as far as the search asks; a length bound makes it run
-// to the end first (it needs the optimum). A bound that never binds must give the same answer,
+// The heuristic's backward search advances only as far as the search asks; a length bound makes
+// it run to the end first (it needs the optimum). A bound that never binds must give the same answer,
 // path for path, in the same order, with the same number of expansions.
 TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
   const std::string dir = TAUT_DATA_DIR;
@@ -372,9 +374,7 @@ TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
   const size_t count = 6, step = std::max<size_t>(1, problems.size() / count);
   for (size_t i = step / 3; i < problems.size(); i += step) {
     const io::ScenarioProblem& pr = problems[i];
-    const std::string what = std::string(GetParam().map) + " scenario line " +
-                             std::to_string(pr.line) + ": start " + cell(pr.start) + " goal " +
-                             cell(pr.goal);
+    const std::string what = describe(GetParam().map, pr);
     QueryOptions lazy;
     lazy.k = 60;
     lazy.max_partial_paths = kBundledCap;
@@ -405,9 +405,7 @@ TEST_P(BundledMaps, BestMatchesTheBoundedEnumeration) {
   size_t compared = 0;
   for (size_t i = step / 3; i < problems.size(); i += step) {
     const io::ScenarioProblem& pr = problems[i];
-    const std::string what = std::string(GetParam().map) + " scenario line " +
-                             std::to_string(pr.line) + ": start " + cell(pr.start) + " goal " +
-                             cell(pr.goal) + " best K=30";
+    const std::string what = describe(GetParam().map, pr) + " best K=30";
     const QueryResult r = query(graph, pr.start, pr.goal, 30, SearchKind::best, kBundledCap);
     if (r.paths.empty()) continue;
     const test::Enumeration e = enumerator.paths(pr.start, pr.goal, 100'000, r.paths.back().length);
