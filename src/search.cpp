@@ -95,10 +95,10 @@ struct HeapEntry {
 };
 
 // A monotone priority queue (a radix heap): no key pushed is below the last one popped, which
-// holds for best-first f = g + h with a consistent h, and for Dijkstra. Keys are the bits of
-// non-negative doubles (ordered like the doubles); among equal keys the smallest id comes first
-// (the order of a binary heap on (f, id)), or with ties_by_id false the last pushed (Dijkstra,
-// whose distances do not depend on it). A push is one bucket append; an entry moves to a lower
+// holds for best-first f = g + h with a consistent h, and for A* with a consistent estimate.
+// Keys are the bits of non-negative doubles (ordered like the doubles); among equal keys the
+// smallest id comes first (the order of a binary heap on (f, id)), or with ties_by_id false the
+// last pushed (A*, whose distances do not depend on it). A push is one bucket append; an entry moves to a lower
 // bucket at most once per bit of its key.
 class RadixHeap {
  public:
@@ -245,10 +245,10 @@ class EdgeValues {
 struct Workspace::Impl {
   Arena arena;
   std::vector<HeapEntry> heap, secondary;  // heap: the start's segments, then paper's layers
-  RadixHeap open{true}, dijkstra{false};    // best-first's queue; the heuristic's Dijkstra
+  RadixHeap open{true}, backward{false};    // best-first's queue; the heuristic's search
   std::vector<uint32_t> layer;
   // Per directed edge e = (u -> v): the length of the shortest taut continuation to the goal of
-  // a path that arrived at v along e; final where settled (the backward Dijkstra took e), else
+  // a path that arrived at v along e; final where settled (the backward search took e), else
   // tentative.
   EdgeValues h;
   std::vector<uint8_t> sees_goal;
@@ -327,9 +327,9 @@ class Search {
   // Runs the backward search until e (into w) is settled or its lower bound passes `need`
   // (always one step at least); false when the budget stopped it.
   bool advance(EdgeId e, NodeId w, double need);
-  bool dijkstra_step();
+  bool backward_step();
   // Every edge not settled has key h + |start w| at least this.
-  double frontier() const { return RadixHeap::value_of(ws_.dijkstra.last()); }
+  double frontier() const { return RadixHeap::value_of(ws_.backward.last()); }
   void best_first();
   void paper();
 
@@ -385,9 +385,10 @@ void Search::connect() {
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 
-  // The heuristic: exact over taut paths, so consistent. Its Dijkstra starts here and advances
-  // on demand; the length bound needs the optimum first, so with it the Dijkstra runs to the end.
-  RadixHeap& pq = ws_.dijkstra;
+  // The heuristic: exact over taut paths, so consistent. Its backward search starts here and
+  // advances on demand; the length bound needs the optimum first, so with it the search runs to
+  // the end.
+  RadixHeap& pq = ws_.backward;
   pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
     ws_.h.reset(g_.edge_count() * 2);
@@ -406,10 +407,10 @@ void Search::connect() {
       }
     }
     if (c_.max_length_ratio > 0) {
-      // On a big map this Dijkstra alone can outlast a short time limit (730 ms on a 1024^2
+      // On a big map this search alone can outlast a short time limit (730 ms on a 1024^2
       // map with 11 million edges): the budget and the cancel flag cover it too, and the
       // search then stops at its first check.
-      while (dijkstra_step()) {
+      while (backward_step()) {
       }
       if (stopped_) return;
       double best = sees_directly_ ? map_length(s_, t_) : kInf;
@@ -426,8 +427,8 @@ void Search::connect() {
   }
 }
 
-bool Search::dijkstra_step() {
-  RadixHeap& pq = ws_.dijkstra;
+bool Search::backward_step() {
+  RadixHeap& pq = ws_.backward;
   while (!pq.empty()) {
     if (stop_now()) return false;
     const EdgeId f = pq.pop().id;
@@ -455,7 +456,7 @@ bool Search::dijkstra_step() {
 bool Search::advance(EdgeId e, NodeId w, double need) {
   const double limit = need + from_start(w);
   do {
-    if (!dijkstra_step()) return !stopped_;
+    if (!backward_step()) return !stopped_;
   } while (!ws_.h.settled(e) && frontier() <= limit);
   return true;
 }
@@ -466,7 +467,7 @@ double Search::h_of(EdgeId e, NodeId w) const {
   // Not taken yet: at least the frontier less |start w|, and at least the straight line;
   // infinite once the search is over, or for a dead end: no taut successor and no taut turn to
   // the goal (which would have set h).
-  if (ws_.dijkstra.empty() || (g_.succ_begin(e) == g_.succ_end(e) && ws_.h.h(e) == kInf))
+  if (ws_.backward.empty() || (g_.succ_begin(e) == g_.succ_end(e) && ws_.h.h(e) == kInf))
     return kInf;
   return std::max(frontier() - from_start(w), straight_h(w));
 }
@@ -628,8 +629,8 @@ void Search::best_first() {
     const PartialPath& pp = ws_.arena[top];
     // A path's f may be a lower bound (its edge not settled when it was queued, or a segment
     // from the start, which has no edge yet and is expanded as it is): advance the heuristic
-    // and queue it again with the better value (the order of an eager Dijkstra: equal f,
-    // smaller id first). Complete paths have no in-edge and an exact f.
+    // and queue it again with the better value (the order is that of a backward search run to
+    // the end first: equal f, smaller id first). Complete paths have no in-edge and an exact f.
     if (pp.in_edge != kNone) {
       const EdgeId e = pp.in_edge;
       if (!ws_.h.settled(e)) {
