@@ -257,9 +257,8 @@ RunRow make_row(const std::string& map, const Query& q, const std::string& metho
 RunRow derive_row(const RunRow& run, const QueryResult& r, int k, double total_ms) {
   std::vector<size_t> order(r.paths.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return r.paths[a].found_ms < r.paths[b].found_ms;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return r.paths[a].found_ms < r.paths[b].found_ms; });
   RunRow row = run;
   row.k = k;
   const bool reached = order.size() >= size_t(k);

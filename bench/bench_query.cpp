@@ -93,10 +93,10 @@ int paper_mean(int k, int count, int reps) {
                         "Moscow_2_256", "London_2_512", "Sydney_1_256", "Paris_0_512"};
   const taut::bench::MachineInfo mi = taut::bench::machine_info();
   std::printf("# %s, %u cores, %s, %s; K=%d, %d problems per map (seed 1), median of %d runs\n",
-              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), k, count,
-              reps);
-  std::printf("map\tproblems\tk\tbest_mean_ms\tbest_median_ms\tbest_max_ms\tmean_paths\t"
-              "paper_mean_ms\tpaper_over_best\n");
+              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), k, count, reps);
+  std::printf(
+      "map\tproblems\tk\tbest_mean_ms\tbest_median_ms\tbest_max_ms\tmean_paths\t"
+      "paper_mean_ms\tpaper_over_best\n");
   double all_best = 0, all_paper = 0;
   size_t all = 0;
   for (const char* name : maps) {

@@ -98,8 +98,8 @@ struct HeapEntry {
 // holds for best-first f = g + h with a consistent h, and for A* with a consistent estimate.
 // Keys are the bits of non-negative doubles (ordered like the doubles); among equal keys the
 // smallest id comes first (the order of a binary heap on (f, id)), or with ties_by_id false the
-// last pushed (A*, whose distances do not depend on it). A push is one bucket append; an entry moves to a lower
-// bucket at most once per bit of its key.
+// last pushed (A*, whose distances do not depend on it). A push is one bucket append; an entry
+// moves to a lower bucket at most once per bit of its key.
 class RadixHeap {
  public:
   explicit RadixHeap(bool ties_by_id) : ties_by_id_(ties_by_id) {}
@@ -245,7 +245,7 @@ class EdgeValues {
 struct Workspace::Impl {
   Arena arena;
   std::vector<HeapEntry> heap, secondary;  // heap: the start's segments, then paper's layers
-  RadixHeap open{true}, backward{false};    // best-first's queue; the heuristic's search
+  RadixHeap open{true}, backward{false};   // best-first's queue; the heuristic's search
   std::vector<uint32_t> layer;
   // Per directed edge e = (u -> v): the length of the shortest taut continuation to the goal of
   // a path that arrived at v along e; final where settled (the backward search took e), else
@@ -297,8 +297,8 @@ class Search {
   bool last_segment_simple(uint32_t id);
   bool stop_now();
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
-  [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
-               Point at);
+  [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
+                                             uint32_t in_edge, double g, Point at);
   // The box of partial path id from its parent's (set when the parent was expanded); every
   // path a chain walk passes has been expanded, so has its box.
   [[gnu::always_inline]] inline void set_box(uint32_t id);
@@ -526,9 +526,10 @@ bool Search::last_segment_simple(uint32_t id) {
   }
 }
 
-uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge,
-                     double g, Point at) {
-  ws_.arena.push_back({parent, vertex, in_edge, depth, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
+uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
+                     Point at) {
+  ws_.arena.push_back(
+      {parent, vertex, in_edge, depth, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
   return uint32_t(ws_.arena.size() - 1);
 }
 

@@ -192,8 +192,8 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
   // Strictly increasing convex corners, as many as the map has: exactly its corners, which the
   // rank-based node_at relies on.
   if (!g.word_prefix_.empty() &&
-      n != g.word_prefix_.back() + size_t(std::popcount(g.scanner_.corners().row_words(
-                                      -1)[g.word_prefix_.size() - 1])))
+      n != g.word_prefix_.back() +
+               size_t(std::popcount(g.scanner_.corners().row_words(-1)[g.word_prefix_.size() - 1])))
     throw std::invalid_argument("graph has " + std::to_string(n) +
                                 " nodes, the map has a different number of convex corners");
   g.nodes_ = std::move(nodes);

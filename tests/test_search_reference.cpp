@@ -364,8 +364,8 @@ TEST_P(BundledMaps, BestKOneHundredIsThePrefixOfTwoHundred) {
 }
 
 // The heuristic's backward search advances only as far as the search asks; a length bound makes
-// it run to the end first (it needs the optimum). A bound that never binds must give the same answer,
-// path for path, in the same order, with the same number of expansions.
+// it run to the end first (it needs the optimum). A bound that never binds must give the same
+// answer, path for path, in the same order, with the same number of expansions.
 TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
   const std::string dir = TAUT_DATA_DIR;
   const Grid grid = io::read_movingai_map(dir + "/maps/" + GetParam().map + ".map");

@@ -70,7 +70,7 @@ struct QueryOptions {
   bool unlimited_k = false;  ///< all classes (only with a bound: max_length_ratio)
   SearchKind search = SearchKind::best;
   double time_limit_ms = 0;                   ///< wall-clock budget of the search; <= 0: none
-  size_t max_partial_paths = 20'000'000;      ///< cap on stored partial paths (about 60 bytes each, queue entry included)
+  size_t max_partial_paths = 20'000'000;      ///< cap on stored partial paths (~60 bytes each)
   const std::atomic<bool>* cancel = nullptr;  ///< raised by another thread to stop the search
   Constraints constraints;
 };

@@ -521,7 +521,8 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
     return result;
   }
   if (start == goal) {
-    result.paths.push_back(detail::make_path({centre_point(start), centre_point(goal)}, budget.elapsed_ms()));
+    result.paths.push_back(
+        detail::make_path({centre_point(start), centre_point(goal)}, budget.elapsed_ms()));
     result.stats.search_ms = budget.elapsed_ms();
     return result;
   }
@@ -734,7 +735,8 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
     HomotopyWords::Word word = m.words.word(pts);
     if (!classes.insert(std::move(word)).second) continue;
     idle = 0;
-    result.paths.push_back(detail::make_path(shorten_in_class(m.los, m.words, pts), budget.elapsed_ms()));
+    result.paths.push_back(
+        detail::make_path(shorten_in_class(m.los, m.words, pts), budget.elapsed_ms()));
     if (int(result.paths.size()) >= options.k) {
       why = Status::k_reached;
       break;
