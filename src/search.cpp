@@ -214,6 +214,7 @@ class EdgeValues {
   void reset(size_t n) {
     if (n > size_) {
       std::free(data_);
+      size_ = 0;  // stays empty if the allocation fails
       data_ = static_cast<Entry*>(std::calloc(n, sizeof(Entry)));
       if (!data_) throw std::bad_alloc();
       size_ = n;
@@ -292,8 +293,8 @@ class Search {
   void load_chain(uint32_t id);
   // The new segment from the chain's last point to p touches no non-adjacent segment.
   bool no_loop(Point p) const;
-  // Partial path id's last segment touches none of its non-adjacent ones (loads the parent's
-  // chain; used by best-first, which tests a path when it is taken, not when it is made).
+  // Partial path id's last segment touches none of its non-adjacent ones (walks the prefix tree;
+  // used by best-first, which tests a path when it is taken, not when it is made).
   bool last_segment_simple(uint32_t id);
   bool stop_now();
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
