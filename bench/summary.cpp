@@ -449,12 +449,10 @@ std::vector<std::string> summarize(const std::string& dir) {
           "preprocessing; `-` = not built (method not run).\n\n";
   }
 
-  const auto table = [&](const std::string& title, const std::string& note,
-                         const std::string& figure,
-                         std::function<std::string(const Cellwise&)> cell) {
-    md << "## " << title << "\n\n";
-    if (!figure.empty()) md << "![" << title << "](" << figure << ")\n\n";
-    md << "| K |";
+  // One K-by-method table of `cells`, after `before` (its heading and figure).
+  const auto grid = [&](const std::string& before, const std::vector<Cellwise>& cells,
+                        const std::function<std::string(const Cellwise&)>& cell) {
+    md << before << "| K |";
     for (const std::string& m : methods) md << ' ' << m << " |";
     md << "\n|--:|";
     for (size_t i = 0; i < methods.size(); ++i) md << "--:|";
@@ -462,12 +460,18 @@ std::vector<std::string> summarize(const std::string& dir) {
     for (int k : ks) {
       md << "| " << k << " |";
       for (const std::string& m : methods) {
-        const Cellwise* c = find(all, m, k);
+        const Cellwise* c = find(cells, m, k);
         md << ' ' << (c ? cell(*c) : "-") << " |";
       }
       md << '\n';
     }
     md << '\n';
+  };
+  const auto table = [&](const std::string& title, const std::string& note,
+                         const std::string& figure,
+                         std::function<std::string(const Cellwise&)> cell) {
+    const std::string image = figure.empty() ? "" : "![" + title + "](" + figure + ")\n\n";
+    grid("## " + title + "\n\n" + image, all, cell);
     if (!note.empty()) md << note << "\n\n";
   };
   table("Mean time to find K paths (ms)",
@@ -495,23 +499,9 @@ std::vector<std::string> summarize(const std::string& dir) {
   if (maps.size() > 1) {
     md << "## Per map: mean time in ms (success rate in %)\n\n";
     for (const std::string& map : maps) {
-      const std::vector<Cellwise> per = aggregate_runs(runs, map);
-      md << "### " << map << "\n\n| K |";
-      for (const std::string& m : methods) md << ' ' << m << " |";
-      md << "\n|--:|";
-      for (size_t i = 0; i < methods.size(); ++i) md << "--:|";
-      md << '\n';
-      for (int k : ks) {
-        md << "| " << k << " |";
-        for (const std::string& m : methods) {
-          const Cellwise* c = find(per, m, k);
-          md << ' '
-             << (c ? fmt_ms(c->mean_time_ms) + " (" + fmt(100 * c->success_rate, 0) + ")" : "-")
-             << " |";
-        }
-        md << '\n';
-      }
-      md << '\n';
+      grid("### " + map + "\n\n", aggregate_runs(runs, map), [](const Cellwise& c) {
+        return fmt_ms(c.mean_time_ms) + " (" + fmt(100 * c.success_rate, 0) + ")";
+      });
     }
   }
 
