@@ -75,36 +75,32 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Builds *slot with make() on first use and records how long that took in ms.
+template <class T, class Make>
+const T& built_once(std::unique_ptr<T>& slot, double& ms, Make&& make) {
+  if (!slot) {
+    const auto t0 = std::chrono::steady_clock::now();
+    slot = std::make_unique<T>(make());
+    ms = ms_since(t0);
+  }
+  return *slot;
+}
+
 }  // namespace
 
 MapContext::MapContext(std::string name, Grid grid, unsigned build_threads)
     : name_(std::move(name)), grid_(std::move(grid)), threads_(build_threads) {}
 
 const TangentGraph& MapContext::graph() {
-  if (!graph_) {
-    const auto t0 = std::chrono::steady_clock::now();
-    graph_ = std::make_unique<TangentGraph>(TangentGraph::build(grid_, {threads_}));
-    graph_ms_ = ms_since(t0);
-  }
-  return *graph_;
+  return built_once(graph_, graph_ms_, [&] { return TangentGraph::build(grid_, {threads_}); });
 }
 
 const baselines::HomotopyAStar& MapContext::hastar() {
-  if (!hastar_) {
-    const auto t0 = std::chrono::steady_clock::now();
-    hastar_ = std::make_unique<baselines::HomotopyAStar>(grid_);
-    hastar_ms_ = ms_since(t0);
-  }
-  return *hastar_;
+  return built_once(hastar_, hastar_ms_, [&] { return baselines::HomotopyAStar(grid_); });
 }
 
 const baselines::Rhcf& MapContext::rhcf() {
-  if (!rhcf_) {
-    const auto t0 = std::chrono::steady_clock::now();
-    rhcf_ = std::make_unique<baselines::Rhcf>(grid_);
-    rhcf_ms_ = ms_since(t0);
-  }
-  return *rhcf_;
+  return built_once(rhcf_, rhcf_ms_, [&] { return baselines::Rhcf(grid_); });
 }
 
 const HomotopyWords& MapContext::words() {
