@@ -116,7 +116,6 @@ class RadixHeap {
     used_ = 0;
   }
   bool empty() const { return size_ == 0; }
-  size_t size() const { return size_; }
   uint64_t last() const { return last_; }  ///< key of the last entry popped (0 before any)
   // A key below the last popped one (an f a rounding error below its parent's) is raised to it.
   void push(uint64_t key, uint32_t id) {
@@ -289,13 +288,13 @@ class Search {
   }
   bool segment_allowed(Point a, Point b) const;
   bool turn_allowed(Point a, Point b, Point c) const;
-  // Collects the points of partial path id into ws_.chain (start first) with segment boxes.
+  // Collects the points of partial path id into ws_.chain (start first).
   void load_chain(uint32_t id);
-  // The new segment from the chain's last point to p touches no non-adjacent segment.
-  bool no_loop(Point p) const;
-  // Partial path id's last segment touches none of its non-adjacent ones (walks the prefix tree;
-  // used by best-first, which tests a path when it is taken, not when it is made).
-  bool last_segment_simple(uint32_t id);
+  // The segment from the end of partial path `from` (kNone: the start) to p touches none of that
+  // path's segments but the last one (the no-loop rule). Walks the prefix tree; every path on it
+  // has been expanded, so has its box. The paper's search tests a segment when it makes it,
+  // best-first when it takes the path from the queue.
+  bool simple_after(uint32_t from, Point p) const;
   bool stop_now();
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
   [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
@@ -482,34 +481,17 @@ void Search::load_chain(uint32_t id) {
   chain[0] = s_;
 }
 
-bool Search::no_loop(Point p) const {
-  const Point* chain = ws_.chain.data();
-  const size_t m = ws_.chain.size() - 1;  // segments; the last one shares only the bend
-  const Point a = chain[m];
-  const int64_t x0 = std::min(a.x, p.x), x1 = std::max(a.x, p.x);
-  const int64_t y0 = std::min(a.y, p.y), y1 = std::max(a.y, p.y);
-  for (size_t j = 0; j + 1 < m; ++j) {
-    const Point c = chain[j], d = chain[j + 1];
-    if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 ||
-        std::min(c.y, d.y) > y1)
-      continue;
-    if (segments_touch(a, p, c, d)) return false;
-  }
-  return true;
-}
-
-bool Search::last_segment_simple(uint32_t id) {
-  // Walks the prefix tree from the leaf instead of loading the chain: one arena read a segment.
+bool Search::simple_after(uint32_t from, Point p) const {
+  // One arena read a segment, no chain to load.
   const Arena& arena = ws_.arena;
-  const PartialPath& leaf = arena[id];
-  if (leaf.parent == kNone) return true;
-  const PartialPath& parent = arena[leaf.parent];
-  const Point a = parent.at(), p = leaf.at();
+  if (from == kNone) return true;
+  const PartialPath& last = arena[from];
+  const Point a = last.at();
   const int64_t x0 = std::min(a.x, p.x), x1 = std::max(a.x, p.x);
   const int64_t y0 = std::min(a.y, p.y), y1 = std::max(a.y, p.y);
-  // The segment into parent shares only the bend; every earlier one, from c to d, is tested,
+  // The segment into `from` shares only the bend; every earlier one, from c to d, is tested,
   // until the box of the points left (start to d) misses the new segment's box.
-  uint32_t k = parent.parent;
+  uint32_t k = last.parent;
   if (k == kNone) return true;
   Point d = arena[k].at();
   while (true) {
@@ -569,8 +551,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
   const Point pv = g_.node(v).point();
   const Point prev = pp.parent == kNone ? s_ : ws_.arena[pp.parent].at();
   const Quadrant qv = g_.node(v).quadrant;
-  if (!lazy || (kConstrained && c_.partial)) load_chain(id);
-  auto simple = [&](Point pw) { return lazy || no_loop(pw); };
+  auto simple = [&](Point pw) { return lazy || simple_after(id, pw); };
   EdgeId b, e;
   if (pp.in_edge == kNone) {
     std::tie(b, e) = g_.taut_range(s_, v);
@@ -591,9 +572,7 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
     const uint32_t child = add(id, pp.depth + 1, w, f, gw, pw);
     if (kConstrained && c_.partial) {
       load_chain(child);
-      const bool keep = c_.partial(ws_.chain, gw);
-      load_chain(id);
-      if (!keep) continue;
+      if (!c_.partial(ws_.chain, gw)) continue;
     }
     emit(child, gw + hw);
   }
@@ -647,7 +626,7 @@ void Search::best_first() {
         continue;
       }
     }
-    if (!last_segment_simple(top)) continue;
+    if (!simple_after(pp.parent, pp.at())) continue;
     if (ws_.arena[top].vertex == kGoal) {
       record(top);
       if (res_.paths.size() >= want_) {
