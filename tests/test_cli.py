@@ -196,9 +196,10 @@ class Paths(Base):
             self.assertAlmostEqual(p["length"], (1.5**2 + 0.25) ** 0.5 + 2 + (2.5**2 + 0.25) ** 0.5,
                                    places=12)
         self.assertEqual(sorted(p["waypoints"] for p in a["paths"]), sorted(want))
-        # Corners print as integers, centres with .5.
-        self.assertIn("[0.5, 2.5], [2, ", text)
-        self.assertNotIn("2.0", text)
+        # Corners print as integers, centres with .5 (in the paths; a timing may read 2.089).
+        paths_text = text[text.index('"paths"'):text.index('"graph"')]
+        self.assertIn("[0.5, 2.5], [2, ", paths_text)
+        self.assertNotIn("2.0", paths_text)
 
     def test_deterministic_without_timing(self):
         a, _ = self.answer("--no-timing")
