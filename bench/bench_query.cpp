@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "bench_lib.hpp"
 #include "taut/io/movingai.hpp"
@@ -142,9 +144,133 @@ int paper_mean(int k, int count, int reps) {
   return 0;
 }
 
+
+// The short queries, where a heuristic that ignores simplicity explodes: the `shortest` problems
+// of smallest optimal length of every scenario file in data/scen, and `pairs` seeded pairs of
+// neighbouring free cells (8-neighbours) per map, each at every K of `ks` with a time limit.
+// Prints the percentiles of the query time (connect + search) per K, the status counts, the
+// slowest maps and the slowest queries.
+int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
+           const std::string& only) {
+  namespace fs = std::filesystem;
+  const std::string dir = TAUT_DATA_DIR;
+  struct Problem {
+    std::string map, origin;
+    taut::Cell start, goal;
+  };
+  std::map<std::string, std::vector<Problem>> by_map;
+  std::vector<fs::path> scens;
+  for (const auto& f : fs::directory_iterator(dir + "/scen"))
+    if (f.path().extension() == ".scen") scens.push_back(f.path());
+  std::sort(scens.begin(), scens.end());
+  for (const fs::path& f : scens) {
+    std::vector<taut::io::ScenarioProblem> ps = taut::io::read_scenario(f.string());
+    std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
+      return a.optimal_length < b.optimal_length;
+    });
+    if (ps.size() > size_t(shortest)) ps.resize(size_t(shortest));
+    for (const auto& p : ps) {
+      const std::string name = fs::path(p.map).stem().string();
+      if (!only.empty() && name.find(only) == std::string::npos) continue;
+      by_map[name].push_back({name, f.filename().string() + ":" + std::to_string(p.line), p.start,
+                              p.goal});
+    }
+  }
+  const taut::bench::MachineInfo mi = taut::bench::machine_info();
+  std::printf("# %s, %u cores, %s, %s; %d shortest problems per scenario file, %d neighbouring "
+              "pairs per map, time limit %.0f ms\n",
+              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), shortest,
+              pairs, limit_ms);
+  struct Row {
+    double ms;
+    std::string map, origin;
+    taut::Cell start, goal;
+    int k;
+    taut::Status status;
+    size_t paths;
+    uint64_t bounds;
+  };
+  std::map<int, std::vector<Row>> rows;
+  for (auto& [name, problems] : by_map) {
+    const taut::Grid grid = taut::io::read_movingai_map(dir + "/maps/" + name + ".map");
+    const taut::TangentGraph g = taut::TangentGraph::build(grid);
+    // Neighbouring pairs from a seed of the map's name (splitmix64: the same on every system).
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    for (char c : name) state = (state ^ uint64_t(uint8_t(c))) * 0x100000001B3ull;
+    auto next = [&state] {
+      uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      return z ^ (z >> 31);
+    };
+    for (int made = 0, tries = 0; made < pairs && tries < 1000000; ++tries) {
+      const taut::Cell a{int(next() % uint64_t(grid.width())), int(next() % uint64_t(grid.height()))};
+      const int d = int(next() % 8), dx[] = {1, 1, 0, -1, -1, -1, 0, 1},
+                dy[] = {0, 1, 1, 1, 0, -1, -1, -1};
+      const taut::Cell b{a.x + dx[d], a.y + dy[d]};
+      if (!grid.in_bounds(a) || !grid.in_bounds(b) || grid.blocked(a) || grid.blocked(b)) continue;
+      problems.push_back({name, "pair " + std::to_string(made), a, b});
+      ++made;
+    }
+    taut::Workspace ws;
+    for (int k : ks)
+      for (const Problem& p : problems) {
+        taut::QueryOptions opt;
+        opt.k = k;
+        opt.time_limit_ms = limit_ms;
+        const auto t0 = std::chrono::steady_clock::now();
+        const taut::QueryResult r = taut::find_paths(g, p.start, p.goal, opt, ws);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, r.status, r.paths.size(),
+                           r.stats.simple_bounds});
+      }
+  }
+  auto pct = [](const std::vector<double>& v, double q) {
+    return v.empty() ? 0.0 : v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+  };
+  std::printf("k\tqueries\tk_reached\texhausted\tother\tp50_ms\tp90_ms\tp99_ms\tmax_ms\tover_100ms\n");
+  for (auto& [k, rs] : rows) {
+    std::vector<double> t;
+    size_t reached = 0, exhausted = 0, other = 0, slow = 0;
+    for (const Row& r : rs) {
+      t.push_back(r.ms);
+      reached += r.status == taut::Status::k_reached;
+      exhausted += r.status == taut::Status::exhausted;
+      other += r.status != taut::Status::k_reached && r.status != taut::Status::exhausted;
+      slow += r.ms > 100;
+    }
+    std::sort(t.begin(), t.end());
+    std::printf("%d\t%zu\t%zu\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\n", k, rs.size(), reached,
+                exhausted, other, pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
+  }
+  for (auto& [k, rs] : rows) {
+    std::sort(rs.begin(), rs.end(), [](const Row& a, const Row& b) { return a.ms > b.ms; });
+    std::printf("# slowest at K=%d\nmap\tproblem\tstart\tgoal\tstatus\tpaths\tbounds\tms\n", k);
+    for (size_t i = 0; i < rs.size() && i < 8; ++i) {
+      const Row& r = rs[i];
+      std::printf("%s\t%s\t%d,%d\t%d,%d\t%s\t%zu\t%llu\t%.3f\n", r.map.c_str(), r.origin.c_str(),
+                  r.start.x, r.start.y, r.goal.x, r.goal.y,
+                  std::string(taut::to_string(r.status)).c_str(), r.paths,
+                  (unsigned long long)r.bounds, r.ms);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--robust") == 0) {
+      // --robust [MAP_SUBSTRING [TIME_LIMIT_MS [SHORTEST [PAIRS]]]]
+      const std::string only = i + 1 < argc ? argv[i + 1] : "";
+      const double limit = i + 2 < argc ? std::atof(argv[i + 2]) : 1000;
+      const int shortest = i + 3 < argc ? std::atoi(argv[i + 3]) : 50;
+      const int pairs = i + 4 < argc ? std::atoi(argv[i + 4]) : 20;
+      return robust({2, 10, 100}, shortest, pairs, limit > 0 ? limit : 1000, only);
+    }
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--paper-mean") == 0) {
       const int k = i + 1 < argc ? std::atoi(argv[i + 1]) : 320;

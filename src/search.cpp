@@ -49,14 +49,18 @@ namespace {
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr uint32_t kExact = 255;  // PartialPath::level: the simplicity-aware bound is exact
 
 // A partial path is a leaf of a prefix tree: its last vertex and a link to its parent.
 struct PartialPath {
   uint32_t parent;   // kNone for a first segment (from the start)
   uint32_t vertex;   // graph node, or kGoal
   uint32_t in_edge;  // directed edge into vertex, or kNone when it comes from the start
-  uint32_t depth;    // segments so far
-  double g;          // length so far, map units
+  uint32_t depth : 24;  // segments so far
+  // How far the simplicity-aware bound of this path has been computed (simple_bound): 0 never,
+  // kExact its exact value, else the budget level of the last try.
+  uint32_t level : 8;
+  double g;  // length so far, map units
   // The vertex's point (kept here so a chain walk touches only the arena) and, once the path is
   // expanded, the bounding box of its points from the start to here (set_box); doubled
   // coordinates fit 32 bits (kMaxSide).
@@ -208,6 +212,7 @@ class EdgeValues {
     double h;       // valid when seen == the current stamp
     uint32_t seen;  // stamp of the query that set h
     uint32_t done;  // stamp of the query that settled the edge
+    uint32_t via;   // the successor edge that gave h (kGoal: finishing at the goal)
   };
   // Starts a query over `n` edges: every value unset, nothing settled.
   void reset(size_t n) {
@@ -226,9 +231,11 @@ class EdgeValues {
   }
   double h(size_t e) const { return data_[e].seen == stamp_ ? data_[e].h : kInf; }
   bool settled(size_t e) const { return data_[e].done == stamp_; }
-  void set(size_t e, double h) {
+  uint32_t via(size_t e) const { return data_[e].via; }
+  void set(size_t e, double h, uint32_t via) {
     data_[e].h = h;
     data_[e].seen = stamp_;
+    data_[e].via = via;
   }
   void settle(size_t e) { data_[e].done = stamp_; }
   EdgeValues() = default;
@@ -239,6 +246,46 @@ class EdgeValues {
  private:
   Entry* data_ = nullptr;
   size_t size_ = 0;
+  uint32_t stamp_ = 0;
+};
+
+// Per directed edge, for one simplicity-aware bound at a time (Search::simple_bound): the best
+// cost found and whether the edge's segment touches the path being bounded. Stamped like
+// EdgeValues: starting a bound touches nothing.
+class BoundScratch {
+ public:
+  enum Touch : uint8_t { untested = 0, clear = 1, touches = 2 };
+  void reset(size_t n) {
+    if (n > slots_.size()) {
+      slots_.assign(n, Slot{});
+      stamp_ = 0;
+    }
+    if (++stamp_ == 0) {
+      std::fill(slots_.begin(), slots_.end(), Slot{});
+      stamp_ = 1;
+    }
+  }
+  double cost(size_t e) const { return slots_[e].stamp == stamp_ ? slots_[e].cost : kInf; }
+  Touch touch(size_t e) const { return slots_[e].stamp == stamp_ ? slots_[e].touch : untested; }
+  void set_touch(size_t e, Touch t) {
+    fresh(e);
+    slots_[e].touch = t;
+  }
+  void set_cost(size_t e, double c) {
+    fresh(e);
+    slots_[e].cost = c;
+  }
+
+ private:
+  struct Slot {
+    double cost = kInf;
+    uint32_t stamp = 0;
+    Touch touch = untested;
+  };
+  void fresh(size_t e) {
+    if (slots_[e].stamp != stamp_) slots_[e] = {kInf, stamp_, untested};
+  }
+  std::vector<Slot> slots_;
   uint32_t stamp_ = 0;
 };
 
@@ -255,6 +302,14 @@ struct Workspace::Impl {
   std::vector<NodeId> start_nodes, goal_nodes;
   std::vector<Point> chain;  // points of the partial path being expanded, start first
   VisibilityScanner::ScanBuffer scan;
+  // The simplicity-aware bound's search: per-edge costs and its open list (f, cost, edge).
+  BoundScratch bound;
+  struct BoundEntry {
+    double f, cost;
+    uint32_t edge;  // kGoal: a completion
+    bool operator<(const BoundEntry& o) const { return f > o.f; }
+  };
+  std::vector<BoundEntry> bound_open;
 };
 
 Workspace::Workspace() : impl_(std::make_unique<Impl>()) {}
@@ -295,6 +350,21 @@ class Search {
   // has been expanded, so has its box. The paper's search tests a segment when it makes it,
   // best-first when it takes the path from the queue.
   bool simple_after(uint32_t from, Point p) const;
+  // Does segment ab touch a segment of partial path id (whose box is set), the last one excepted
+  // with skip_last?
+  bool touches_path(uint32_t id, Point a, Point b, bool skip_last) const;
+  // Does the cheapest taut continuation of partial path id (its in-edge settled), followed along
+  // the backward search's choices, touch the path? When it does not, f = g + h is attained by a
+  // simple path and the bound below cannot raise it.
+  bool continuation_touches(uint32_t id) const;
+  // A lower bound on the length of every simple completion of partial path id (arrived at a node
+  // along a settled edge): the shortest taut continuation none of whose segments touches the
+  // path (docs/search.md), by an A* over directed edges with the exact h. Stops with the exact
+  // value (exact = true) when it reaches the goal, with kInf when nothing is left (no simple
+  // completion exists), or after `budget` expansions with the smallest key left.
+  double simple_bound(uint32_t id, uint64_t budget, bool& exact);
+  // Runs the backward search to the end: every h final.
+  bool finish_heuristic();
   bool stop_now();
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
   [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
@@ -344,6 +414,7 @@ class Search {
   bool sees_directly_ = false;
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
+  bool heuristic_done_ = false;
   uint32_t ticks_ = 0;  // stop_now calls, for the clock check
   const bool constrained_ = !c_.empty();
 };
@@ -401,7 +472,7 @@ void Search::connect() {
         if (!taut_turn(g_.node(g_.target(x)).point(), pv, t_, qv)) continue;
         const EdgeId e = g_.reverse(x);
         if (d < ws_.h.h(e)) {
-          ws_.h.set(e, d);
+          ws_.h.set(e, d, kGoal);
           pq.push(RadixHeap::key_of(key), e);
         }
       }
@@ -444,7 +515,7 @@ bool Search::backward_step() {
     for (EdgeId x = g_.succ_begin(r); x < g_.succ_end(r); ++x) {
       const EdgeId e = g_.reverse(x);
       if (nd < ws_.h.h(e)) {
-        ws_.h.set(e, nd);
+        ws_.h.set(e, nd, f);
         pq.push(key, e);
       }
     }
@@ -482,37 +553,123 @@ void Search::load_chain(uint32_t id) {
 }
 
 bool Search::simple_after(uint32_t from, Point p) const {
-  // One arena read a segment, no chain to load.
+  // The segment into `from` shares only the bend; every earlier one is tested.
+  return from == kNone || !touches_path(from, ws_.arena[from].at(), p, true);
+}
+
+bool Search::touches_path(uint32_t id, Point a, Point b, bool skip_last) const {
+  // One arena read a segment, no chain to load: walks from the leaf, segment (c, d) into node k,
+  // until the box of the points left (start to d) misses the segment's box.
   const Arena& arena = ws_.arena;
-  if (from == kNone) return true;
-  const PartialPath& last = arena[from];
-  const Point a = last.at();
-  const int64_t x0 = std::min(a.x, p.x), x1 = std::max(a.x, p.x);
-  const int64_t y0 = std::min(a.y, p.y), y1 = std::max(a.y, p.y);
-  // The segment into `from` shares only the bend; every earlier one, from c to d, is tested,
-  // until the box of the points left (start to d) misses the new segment's box.
-  uint32_t k = last.parent;
-  if (k == kNone) return true;
+  const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+  const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+  uint32_t k = id;
+  if (skip_last) {
+    k = arena[k].parent;
+    if (k == kNone) return false;
+  }
   Point d = arena[k].at();
   while (true) {
     const PartialPath& node = arena[k];
-    if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) return true;
+    if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) return false;
     const uint32_t up = node.parent;
     const Point c = up == kNone ? s_ : arena[up].at();
     if (!(std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 ||
           std::min(c.y, d.y) > y1) &&
-        segments_touch(a, p, c, d))
-      return false;
-    if (up == kNone) return true;
+        segments_touch(a, b, c, d))
+      return true;
+    if (up == kNone) return false;
     d = c;
     k = up;
   }
 }
 
+bool Search::continuation_touches(uint32_t id) const {
+  const PartialPath& pp = ws_.arena[id];
+  EdgeId x = pp.in_edge;
+  Point a = pp.at();
+  for (bool first = true;; first = false) {
+    // h strictly decreases along via, so the walk ends at the goal.
+    const uint32_t y = ws_.h.via(x);
+    const Point b = y == kGoal ? t_ : g_.node(g_.target(y)).point();
+    if (touches_path(id, a, b, first)) return true;
+    if (y == kGoal) return false;
+    a = b;
+    x = y;
+  }
+}
+
+bool Search::finish_heuristic() {
+  if (!heuristic_done_) {
+    while (backward_step()) {
+    }
+    if (stopped_) return false;
+    heuristic_done_ = true;
+  }
+  return true;
+}
+
+double Search::simple_bound(uint32_t id, uint64_t budget, bool& exact) {
+  exact = false;
+  BoundScratch& sc = ws_.bound;
+  auto& open = ws_.bound_open;
+  sc.reset(g_.edge_count() * 2);
+  open.clear();
+  ++res_.stats.simple_bounds;
+  const PartialPath& pp = ws_.arena[id];
+  const EdgeId e = pp.in_edge;
+  const NodeId v = pp.vertex;
+  auto push = [&](double f, double cost, uint32_t edge) {
+    open.push_back({f, cost, edge});
+    std::push_heap(open.begin(), open.end());
+  };
+  sc.set_cost(e, pp.g);
+  push(pp.g + ws_.h.h(e), pp.g, e);
+  for (uint64_t pops = 0; !open.empty(); ++pops) {
+    if (pops >= budget || ((pops & 63) == 63 && stop_now())) return open.front().f;
+    std::pop_heap(open.begin(), open.end());
+    const Workspace::Impl::BoundEntry top = open.back();
+    open.pop_back();
+    if (top.edge == kGoal) {
+      exact = true;
+      return top.f;
+    }
+    const EdgeId x = top.edge;
+    if (top.cost > sc.cost(x)) continue;  // a better way to x was found since
+    ++res_.stats.simple_bound_steps;
+    const NodeId b = g_.target(x);
+    const Point pb = g_.node(b).point();
+    // Segments from v are the continuation's first: they may share v with the path's last one.
+    const bool first = b == v;
+    if (ws_.sees_goal[b] &&
+        taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
+        !touches_path(id, pb, t_, first)) {
+      const double cost = top.cost + map_length(pb, t_);
+      push(cost, cost, kGoal);
+    }
+    for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
+      const double hy = ws_.h.h(y);
+      if (hy == kInf) continue;
+      const double cost = top.cost + g_.length(y);
+      if (cost >= sc.cost(y)) continue;
+      BoundScratch::Touch t = sc.touch(y);
+      if (t == BoundScratch::untested) {
+        t = touches_path(id, pb, g_.node(g_.target(y)).point(), first) ? BoundScratch::touches
+                                                                        : BoundScratch::clear;
+        sc.set_touch(y, t);
+      }
+      if (t == BoundScratch::touches) continue;
+      sc.set_cost(y, cost);
+      push(cost + hy, cost, y);
+    }
+  }
+  return kInf;
+}
+
 uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
                      Point at) {
   ws_.arena.push_back(
-      {parent, vertex, in_edge, depth, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
+      {parent, vertex, in_edge, depth, 0, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
   return uint32_t(ws_.arena.size() - 1);
 }
 
@@ -627,6 +784,26 @@ void Search::best_first() {
       }
     }
     if (!simple_after(pp.parent, pp.at())) continue;
+    if (pp.in_edge != kNone && pp.level != kExact) {
+      // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
+      // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
+      // when no simple completion exists; its subtree is not made until then.
+      set_box(top);
+      if (continuation_touches(top)) {
+        if (!finish_heuristic()) return;
+        bool exact = false;
+        const uint32_t level = pp.level;
+        const double b = simple_bound(top, uint64_t{256} << (2 * std::min<uint32_t>(level, 20)), exact);
+        if (stopped_) return;
+        if (b == kInf) continue;
+        const uint64_t key = RadixHeap::key_of(b);
+        if (key > entry.key) {
+          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kExact - 1);
+          open.push(key, top);
+          continue;
+        }
+      }
+    }
     if (ws_.arena[top].vertex == kGoal) {
       record(top);
       if (res_.paths.size() >= want_) {
