@@ -43,6 +43,7 @@ add_library(taut
   src/verify.cpp
   src/inflate.cpp
   src/world_frame.cpp
+  src/io/input_file.cpp
   src/io/movingai.cpp
   src/io/image.cpp
   src/io/ros_map.cpp
@@ -92,10 +93,11 @@ add_custom_command(OUTPUT ${TAUT_WEB_HEADER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   DEPENDS ${TAUT_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding web/ into the viewer" VERBATIM)
-add_library(taut_server STATIC src/io/server.cpp ${TAUT_WEB_HEADER})
+find_package(ZLIB REQUIRED)
+add_library(taut_server STATIC src/io/server.cpp src/io/server_http.cpp ${TAUT_WEB_HEADER})
 target_include_directories(taut_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(taut_server PRIVATE -Wall -Wextra)
-target_link_libraries(taut_server PUBLIC taut PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(taut_server PUBLIC taut PRIVATE ZLIB::ZLIB)
 target_sources(taut_cli PRIVATE apps/serve.cpp)
 target_link_libraries(taut_cli PRIVATE taut_server)
 

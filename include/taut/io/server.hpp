@@ -10,12 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "taut/io/server_http.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/world_frame.hpp"
 
 namespace taut::io {
 
-/// @brief The caps that keep one client from exhausting the server (docs/viewer.md, "Limits").
+/// @brief The caps that keep one client from exhausting the server (docs/viewer.md, "Safety
+/// limits").
 struct ServeLimits {
   int max_k = 1000;                      ///< largest k a request may ask for
   double max_time_limit_ms = 5000;       ///< per-request search budget: the default and the cap
@@ -23,8 +25,17 @@ struct ServeLimits {
   size_t max_avoid = 64;                 ///< avoid rectangles per request
   size_t max_request_bytes = 4096;       ///< request body cap (the API takes none)
   size_t max_graph_edges = 200'000;      ///< edges listed by /api/graph (evenly sampled beyond)
-  int threads = 8;                       ///< worker threads: concurrent connections served
-  int io_timeout_s = 5;                  ///< read and write timeout of a connection
+  int threads = 8;                       ///< worker threads: searches run at the same time
+  int io_timeout_s = 5;                  ///< writing an answer: this plus 1 s per MiB
+  size_t max_queue = 32;                 ///< searches waiting for a worker (503 beyond)
+  size_t max_connections = 256;          ///< open connections (the most idle one is closed)
+  int request_timeout_ms = 5000;         ///< a whole request must arrive within this
+  int idle_timeout_ms = 1000;            ///< a connection without a request is closed after this
+  /// A search running longer than this is a long one; at most threads - reserved_workers long
+  /// searches run at once (the youngest beyond gets 503), so short ones always find a worker.
+  int long_search_ms = 25;
+  int reserved_workers = -1;  ///< -1: threads / 4
+  int stop_grace_ms = 500;    ///< stop(): time left to send the cancelled searches' 503s
 };
 
 /// @brief A reply of the API: HTTP status, content type and body.
@@ -65,9 +76,25 @@ class ViewerServer {
   /// Stops serving (from any thread): searches in progress are cancelled, listen() returns.
   void stop();
 
-  /// Answers one GET request without any socket (the HTTP handlers call this): `path` is the
-  /// request path, `params` its decoded query parameters.
+  /// Answers one GET request without any socket: `path` is the request path, `params` its
+  /// decoded query parameters (no Host or Origin check: that is respond()'s).
   Reply handle(std::string_view path, const Params& params) const;
+  /// Answers one parsed HTTP request without any socket, exactly as a connection would be
+  /// answered (Host and Origin checks, methods, HEAD, compression), running a search in the
+  /// calling thread. The fuzz target feeds requests here.
+  HttpResponse respond(const HttpRequest& request) const;
+
+  /// @brief Counters since the start, and the current load.
+  struct Stats {
+    size_t connections = 0, queued = 0, running = 0;  ///< now
+    size_t accepted = 0, requests = 0, searches = 0;
+    size_t abandoned = 0;    ///< searches cancelled because their client went away
+    size_t busy = 0;         ///< long searches cut with 503 to keep workers for short ones
+    size_t queue_full = 0;   ///< requests refused with 503: the queue was full
+    size_t evicted = 0;      ///< connections closed to make room for a new one
+    size_t timed_out = 0;    ///< connections closed: request, idle or write deadline
+  };
+  Stats stats() const;
 
   const ServeLimits& limits() const;
 
