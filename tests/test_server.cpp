@@ -2,8 +2,16 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <thread>
@@ -14,6 +22,7 @@
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/io/server.hpp"
+#include "taut/io/server_http.hpp"
 #include "taut/search.hpp"
 
 namespace taut {
@@ -55,6 +64,126 @@ std::shared_ptr<const TangentGraph> berlin() {
   static const auto g = std::make_shared<const TangentGraph>(
       TangentGraph::build(io::read_movingai_map(TAUT_DATA_DIR "/maps/Berlin_1_256.map")));
   return g;
+}
+
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// A raw client socket to 127.0.0.1:port (loopback only), for what httplib's client will not send.
+class Raw {
+ public:
+  explicit Raw(int port) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(uint16_t(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ok_ = fd_ >= 0 && ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~Raw() { close(); }
+  Raw(const Raw&) = delete;
+  Raw& operator=(const Raw&) = delete;
+  bool ok() const { return ok_; }
+  // False when the server closed or reset the connection.
+  bool send(std::string_view data) {
+    while (!data.empty()) {
+      const ssize_t n = ::send(fd_, data.data(), data.size(), MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      data.remove_prefix(size_t(n));
+    }
+    return true;
+  }
+  // Reads until the server closes or `ms` pass; the bytes so far.
+  std::string read_all(int ms) {
+    std::string out;
+    const auto end = Clock::now() + std::chrono::milliseconds(ms);
+    while (Clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      const int left = int(std::max<long long>(
+          1, std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()).count()));
+      if (::poll(&p, 1, left) <= 0) break;
+      char buf[65536];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      out.append(buf, size_t(n));
+    }
+    return out;
+  }
+  // Reads until `count` answers (counted by their status lines) arrived, or `ms` pass.
+  std::string read_answers(size_t count, int ms) {
+    std::string out;
+    const auto end = Clock::now() + std::chrono::milliseconds(ms);
+    while (Clock::now() < end && answers(out) < count) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      char buf[65536];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      out.append(buf, size_t(n));
+    }
+    return out;
+  }
+  static size_t answers(const std::string& s) {
+    size_t n = 0;
+    for (size_t p = s.find("HTTP/1.1 "); p != std::string::npos; p = s.find("HTTP/1.1 ", p + 1))
+      ++n;
+    return n;
+  }
+  bool closed() const { return closed_; }
+  void close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+  bool ok_ = false, closed_ = false;
+};
+
+int status_of(const std::string& answer) {
+  return answer.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(answer.c_str() + 9) : -1;
+}
+
+// A 40x40 map of pillars; the slow query walls its goal in with avoid rectangles, so no path
+// reaches it and the search explores until its budget ends, the server stops or it is cut.
+std::shared_ptr<const TangentGraph> pillars() {
+  static const auto g = [] {
+    std::vector<std::string> rows;
+    for (int y = 0; y < 40; ++y) {
+      std::string row;
+      for (int x = 0; x < 40; ++x) row += x % 4 == 2 && y % 4 == 2 ? '@' : '.';
+      rows.push_back(row);
+    }
+    return graph_of(rows);
+  }();
+  return g;
+}
+const char* const kSlowQuery =
+    "/api/paths?start=0,0&goal=20,20&k=5&avoid=19,19,21,19&avoid=19,21,21,21"
+    "&avoid=19,20,19,20&avoid=21,20,21,20";
+const char* const kCheapQuery = "/api/paths?start=0,0&goal=3,0&k=1";
+
+std::string get_request(const std::string& target, const std::string& extra = "") {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + extra + "\r\n";
+}
+
+template <class Pred>
+bool wait_for(Pred pred, int ms) {
+  const auto end = Clock::now() + std::chrono::milliseconds(ms);
+  while (Clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return pred();
 }
 
 Json get_json(httplib::Client& c, const std::string& target, int expected_status) {
@@ -444,6 +573,374 @@ TEST(Server, LoopbackHosts) {
     EXPECT_TRUE(io::is_loopback_host(h)) << h;
   for (const char* h : {"0.0.0.0", "::", "192.168.1.2", "example.com", "128.0.0.1", ""})
     EXPECT_FALSE(io::is_loopback_host(h)) << h;
+}
+
+
+// ---- hostile clients (all on loopback, every loop bounded in count and time) ----
+
+TEST(Server, SlowlorisIsCutByTheWholeRequestDeadline) {
+  io::ServeLimits limits;
+  limits.request_timeout_ms = 800;
+  Running run(graph_of({"....", "....", "...."}), "tiny.map", limits);
+  // 8 connections (as many as workers) each send one header line every 150 ms: each line
+  // arrives well within any per-read timeout, but the whole request never does.
+  std::vector<std::unique_ptr<Raw>> loris;
+  for (int i = 0; i < 8; ++i) {
+    loris.push_back(std::make_unique<Raw>(run.port()));
+    ASSERT_TRUE(loris.back()->ok());
+    loris.back()->send("GET /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n");
+  }
+  const auto t0 = Clock::now();
+  std::vector<bool> cut(loris.size(), false);
+  int cheap_ok = 0;
+  for (int round = 0; round < 20 && std::count(cut.begin(), cut.end(), true) < 8; ++round) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (size_t i = 0; i < loris.size(); ++i)
+      if (!cut[i] && !loris[i]->send("X-Slow-" + std::to_string(round) + ": a\r\n")) cut[i] = true;
+    auto c = run.client();  // meanwhile another client is answered
+    const auto res = c.Get("/api/map");
+    if (res && res->status == 200) ++cheap_ok;
+    for (size_t i = 0; i < loris.size(); ++i) {
+      if (cut[i]) continue;
+      const std::string got = loris[i]->read_all(1);
+      if (!got.empty()) {
+        EXPECT_EQ(status_of(got), 408) << got;
+        cut[i] = true;
+      }
+      if (loris[i]->closed()) cut[i] = true;
+    }
+  }
+  const double elapsed = ms_since(t0);
+  EXPECT_EQ(std::count(cut.begin(), cut.end(), true), 8);
+  EXPECT_LT(elapsed, 2500) << "the request deadline is 800 ms";
+  EXPECT_GE(cheap_ok, 3);
+  std::printf("slowloris: 8 connections cut after %.0f ms (deadline 800 ms)\n", elapsed);
+}
+
+TEST(Server, StopsWithinASecondCancellingSearchesAndSlowClients) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 600'000;
+  auto server = std::make_unique<io::ViewerServer>(
+      pillars(), io::ServedMap{"pillars.map", std::nullopt, 0}, limits);
+  const int port = server->bind("127.0.0.1", 0);
+  std::thread serving([&] { server->listen(); });
+  std::vector<std::unique_ptr<Raw>> clients;
+  for (int i = 0; i < 8; ++i) {  // slowloris connections, half a request each
+    clients.push_back(std::make_unique<Raw>(port));
+    clients.back()->send("GET /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n");
+  }
+  for (int i = 0; i < 4; ++i) {  // searches that would run for 10 minutes
+    clients.push_back(std::make_unique<Raw>(port));
+    clients.back()->send(get_request(kSlowQuery));
+  }
+  ASSERT_TRUE(wait_for([&] { return server->stats().running == 4; }, 3000));
+  const auto t0 = Clock::now();
+  server->stop();
+  serving.join();
+  const double stop_ms = ms_since(t0);
+  EXPECT_LT(stop_ms, 1000);
+  // The searches' clients were told why.
+  for (size_t i = 8; i < clients.size(); ++i) {
+    const std::string got = clients[i]->read_all(500);
+    EXPECT_TRUE(got.empty() || status_of(got) == 503) << got;
+  }
+  std::printf("stop(): returned after %.1f ms with 4 searches and 8 slow clients\n", stop_ms);
+  server.reset();
+}
+
+TEST(Server, HeaderFloodIsCutAtTheCaps) {
+  Running run(graph_of({"...", "...", "..."}), "tiny.map");
+  {  // Endless short header lines: refused once their total passes 16 KiB.
+    Raw r(run.port());
+    ASSERT_TRUE(r.ok());
+    r.send("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n");
+    std::string lines;
+    for (int i = 0; i < 1000; ++i) lines += "X-" + std::to_string(i) + ": a\r\n";
+    size_t sent = 0;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 200 && ms_since(t0) < 5000; ++i) {  // at most 2.8 MB
+      if (!r.send(lines)) break;
+      sent += lines.size();
+    }
+    const std::string got = r.read_all(2000);
+    EXPECT_EQ(status_of(got), 431) << got.substr(0, 200);
+    EXPECT_LT(sent, size_t(2'000'000)) << "the server kept reading a flood of headers";
+  }
+  {  // 65 headers (besides Host): too many, though small.
+    Raw r(run.port());
+    std::string req = "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+    for (int i = 0; i < 64; ++i) req += "X-" + std::to_string(i) + ": a\r\n";
+    r.send(req + "\r\n");
+    const std::string got = r.read_all(2000);
+    EXPECT_EQ(status_of(got), 431) << got;
+    EXPECT_NE(got.find("too many request headers"), std::string::npos);
+  }
+  {  // 63 besides Host: served.
+    Raw r(run.port());
+    std::string req = "GET /style.css HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
+    for (int i = 0; i < 62; ++i) req += "X-" + std::to_string(i) + ": a\r\n";
+    r.send(req + "\r\n");
+    EXPECT_EQ(status_of(r.read_all(2000)), 200);
+  }
+  {  // One long header line.
+    Raw r(run.port());
+    r.send("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Long: " + std::string(9000, 'a') + "\r\n\r\n");
+    EXPECT_EQ(status_of(r.read_all(2000)), 431);
+  }
+}
+
+TEST(Server, IdleConnectionsDoNotDelayACheapQuery) {
+  io::ServeLimits limits;
+  limits.idle_timeout_ms = 60'000;  // so they stay: only the cap and eviction can help
+  Running run(graph_of({"....", "....", "...."}), "tiny.map", limits);
+  std::vector<std::unique_ptr<Raw>> idle;
+  for (int i = 0; i < 600; ++i) {
+    idle.push_back(std::make_unique<Raw>(run.port()));
+    if (!idle.back()->ok()) break;
+  }
+  ASSERT_EQ(idle.size(), 600u);
+  ASSERT_TRUE(wait_for([&] { return run.server().stats().accepted >= 600; }, 5000));
+  std::vector<double> times;
+  for (int i = 0; i < 20; ++i) {
+    auto c = run.client();
+    const auto t0 = Clock::now();
+    const auto res = c.Get("/api/paths?start=0,0&goal=3,2&k=2");
+    times.push_back(ms_since(t0));
+    EXPECT_TRUE(res && res->status == 200);
+  }
+  std::sort(times.begin(), times.end());
+  const auto st = run.server().stats();
+  EXPECT_LE(st.connections, limits.max_connections);
+  EXPECT_GE(st.evicted, 600 - limits.max_connections);
+  EXPECT_LT(times[10], 500) << "median of 20 cheap queries behind 600 idle connections";
+  std::printf("600 idle connections: cheap query median %.2f ms, max %.2f ms; %zu evicted\n",
+              times[10], times.back(), st.evicted);
+}
+
+TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 10'000;
+  Running run(pillars(), "pillars.map", limits);
+  // 16 slow queries at once, from 16 connections: at most threads - threads/4 = 6 run long,
+  // the others are cut with 503 (or wait), and two workers stay for short work.
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 16; ++i) {
+    slow.push_back(std::make_unique<Raw>(run.port()));
+    ASSERT_TRUE(slow.back()->send(get_request(kSlowQuery)));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::vector<double> times;
+  int ok = 0;
+  for (int i = 0; i < 20; ++i) {
+    auto c = run.client();
+    const auto t0 = Clock::now();
+    const auto res = c.Get(kCheapQuery);
+    times.push_back(ms_since(t0));
+    if (res && res->status == 200) ++ok;
+  }
+  std::sort(times.begin(), times.end());
+  const size_t fast = size_t(std::count_if(times.begin(), times.end(), [](double t) { return t < 100; }));
+  const auto st = run.server().stats();
+  EXPECT_EQ(ok, 20);
+  EXPECT_GE(fast, 10u) << "cheap queries under 100 ms, of 20 (median " << times[10] << " ms)";
+  EXPECT_GE(st.running, 5u) << "the long searches were cut too eagerly";
+  EXPECT_GE(st.busy, 1u);
+  int busy503 = 0;
+  for (auto& r : slow) {
+    const std::string got = r->read_all(1);
+    if (status_of(got) == 503) ++busy503;
+  }
+  EXPECT_GE(busy503, 1);
+  std::printf("16 slow queries: cheap query median %.2f ms, max %.2f ms, %zu/20 under 100 ms; "
+              "%zu long searches running, %zu cut with 503\n",
+              times[10], times.back(), fast, st.running, st.busy);
+}
+
+TEST(Server, AnAbandonedSearchIsCancelled) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 600'000;
+  Running run(pillars(), "pillars.map", limits);
+  {
+    Raw r(run.port());
+    r.send(get_request(kSlowQuery));
+    ASSERT_TRUE(wait_for([&] { return run.server().stats().running == 1; }, 3000));
+  }  // the client goes away
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(wait_for([&] { return run.server().stats().running == 0; }, 2000));
+  EXPECT_EQ(run.server().stats().abandoned, 1u);
+  std::printf("abandoned search cancelled %.1f ms after its client closed\n", ms_since(t0));
+}
+
+TEST(Server, TheQueueIsBounded) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 600'000;
+  limits.threads = 1;
+  limits.max_queue = 2;
+  limits.long_search_ms = 60'000;  // nothing is cut: only the queue bound acts
+  Running run(pillars(), "pillars.map", limits);
+  std::vector<std::unique_ptr<Raw>> clients;
+  for (int i = 0; i < 6; ++i) {
+    clients.push_back(std::make_unique<Raw>(run.port()));
+    clients.back()->send(get_request(kSlowQuery));
+    if (i == 0) ASSERT_TRUE(wait_for([&] { return run.server().stats().running == 1; }, 3000));
+  }
+  int refused = 0;
+  for (auto& c : clients) {
+    const std::string got = c->read_all(300);
+    if (status_of(got) == 503) {
+      ++refused;
+      EXPECT_NE(got.find("Retry-After: 1"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(refused, 3);  // one runs, two wait
+  EXPECT_EQ(run.server().stats().queue_full, 3u);
+}
+
+TEST(Server, HeadAnswersWithoutSearching) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 600'000;
+  Running run(pillars(), "pillars.map", limits);
+  Raw r(run.port());
+  const auto t0 = Clock::now();
+  r.send("HEAD " + std::string(kSlowQuery) + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string got = r.read_answers(1, 2000);
+  EXPECT_LT(ms_since(t0), 1000);
+  EXPECT_EQ(status_of(got), 200) << got;
+  EXPECT_NE(got.find("Content-Type: application/json"), std::string::npos);
+  EXPECT_EQ(got.substr(got.size() - 4), "\r\n\r\n") << "a HEAD answer has no body";
+  // A bad one says why in its status only; the map's head says its length.
+  r.send("HEAD /api/paths?start=0,0 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
+         "HEAD /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string two = r.read_answers(2, 2000);
+  EXPECT_EQ(Raw::answers(two), 2u);
+  EXPECT_EQ(status_of(two), 400);
+  EXPECT_NE(two.find("Content-Length: "), std::string::npos);
+  EXPECT_EQ(run.server().stats().searches, 0u);
+}
+
+TEST(Server, CrossSiteRequestsAreRefused) {
+  Running run(graph_of({"...", "...", "..."}), "tiny.map");
+  auto c = run.client();
+  const std::string self = "http://127.0.0.1:" + std::to_string(run.port());
+  const auto with = [&](httplib::Headers h) {
+    const auto res = c.Get("/api/map", h);
+    return res ? res->status : -1;
+  };
+  EXPECT_EQ(with({{"Origin", "http://evil.example"}}), 403);
+  EXPECT_EQ(with({{"Origin", "null"}}), 403);
+  EXPECT_EQ(with({{"Origin", "http://127.0.0.1:1"}}), 403);  // another port: another site's app
+  EXPECT_EQ(with({{"Sec-Fetch-Site", "cross-site"}}), 403);
+  EXPECT_EQ(with({{"Sec-Fetch-Site", "same-site"}}), 403);
+  EXPECT_EQ(with({{"Origin", self}}), 200);
+  EXPECT_EQ(with({{"Sec-Fetch-Site", "same-origin"}}), 200);
+  EXPECT_EQ(with({{"Sec-Fetch-Site", "none"}}), 200);  // typed in the address bar
+  EXPECT_EQ(with({}), 200);                           // curl
+}
+
+TEST(Server, LargeBodiesAreSharedAndCompressedOnce) {
+  // A 2000x2000 map: its /api/map body is 4 MB.
+  std::vector<std::string> rows(2000, std::string(2000, '.'));
+  for (int y = 100; y < 1900; y += 200) rows[size_t(y)].replace(100, 1800, std::string(1800, '@'));
+  Running run(graph_of(rows), "big.map");
+  auto c = run.client();
+  c.set_decompress(false);
+  const auto plain = c.Get("/api/map", {{"Accept-Encoding", "identity"}});
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 200);
+  EXPECT_GT(plain->body.size(), 4'000'000u);
+  EXPECT_EQ(plain->get_header_value("Vary"), "Accept-Encoding");
+  double gz_ms = 0, plain_ms = 0;
+  std::string gz;
+  for (int i = 0; i < 10; ++i) {
+    auto t0 = Clock::now();
+    const auto z = c.Get("/api/map", {{"Accept-Encoding", "gzip, deflate, br"}});
+    gz_ms += ms_since(t0);
+    ASSERT_TRUE(z);
+    EXPECT_EQ(z->get_header_value("Content-Encoding"), "gzip");
+    gz = z->body;
+    t0 = Clock::now();
+    const auto p = c.Get("/api/map", {{"Accept-Encoding", "identity"}});
+    plain_ms += ms_since(t0);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->body.size(), plain->body.size());
+  }
+  EXPECT_LT(gz.size(), plain->body.size() / 20);
+  EXPECT_EQ(io::Json::parse(plain->body)["rows"].size(), 2000u);
+  EXPECT_LT(gz_ms / 10, 1000) << "gzip must not be redone per request";
+  // The gzip decodes to the same bytes.
+  auto d = run.client();
+  const auto decoded = d.Get("/api/map", {{"Accept-Encoding", "gzip"}});
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->body, plain->body);
+  std::printf("/api/map of 2000x2000 (%zu bytes, gzip %zu): %.2f ms gzip, %.2f ms plain\n",
+              plain->body.size(), gz.size(), gz_ms / 10, plain_ms / 10);
+}
+
+TEST(Server, InvalidUtf8AndBadEscapesAreClientErrors) {
+  Running run(graph_of({"...", "...", "..."}), "tiny.map");
+  auto c = run.client();
+  EXPECT_EQ(get_json(c, "/%ff", 404)["error"].get<std::string>().find("no such page"), 0u);
+  EXPECT_NE(bad(c, "/api/paths?start=%ff&goal=1,1").find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?%c0%af=1").find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=%zz").find("percent escape"), std::string::npos);
+  EXPECT_NE(bad(c, "/%e").find("percent escape"), std::string::npos);
+  // Valid UTF-8 that is no cell is the usual message, echoed intact.
+  EXPECT_NE(bad(c, "/api/paths?start=%C3%A9&goal=1,1").find("found '\xC3\xA9'"),
+            std::string::npos);
+}
+
+TEST(Server, PipelinedRequestsAreAllAnswered) {
+  Running run(graph_of({"...", ".@.", "..."}), "tiny.map");
+  Raw r(run.port());
+  r.send(get_request("/api/paths?start=0,1&goal=2,1&k=1") + get_request("/style.css") +
+         get_request("/nope") + get_request("/api/map", "Connection: close\r\n") +
+         get_request("/after-close"));
+  const std::string got = r.read_all(3000);
+  EXPECT_EQ(Raw::answers(got), 4u) << got;
+  EXPECT_TRUE(r.closed());
+  const size_t a = got.find("HTTP/1.1 200"), b = got.find("HTTP/1.1 200", a + 1),
+               n = got.find("HTTP/1.1 404"), m = got.find("HTTP/1.1 200", n);
+  EXPECT_TRUE(a < b && b < n && n < m && m != std::string::npos) << got;
+  // A malformed request in a pipeline: what came before is answered, then the connection closes.
+  Raw q(run.port());
+  q.send(get_request("/style.css") + "GARBAGE\r\n\r\n" + get_request("/style.css"));
+  const std::string got2 = q.read_all(3000);
+  EXPECT_EQ(Raw::answers(got2), 2u) << got2;
+  EXPECT_NE(got2.find("HTTP/1.1 400"), std::string::npos);
+  EXPECT_TRUE(q.closed());
+}
+
+TEST(Server, AnEmptyHostIsRefused) {
+  io::ViewerServer s(graph_of({"..."}), {"line.map", std::nullopt, 0});
+  try {
+    s.bind("", 0);
+    FAIL() << "bind(\"\") succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Server, RespondWithoutSockets) {
+  io::ViewerServer s(graph_of({"...", ".@.", "..."}), {"tiny.map", std::nullopt, 0});
+  io::HttpRequest req;
+  const std::string bytes = get_request("/api/paths?start=0,1&goal=2,1");
+  const io::HttpParse p = io::parse_http_request(bytes, {}, req);
+  ASSERT_EQ(p.state, io::HttpParse::State::complete);
+  EXPECT_EQ(p.consumed, bytes.size());
+  const io::HttpResponse r = s.respond(req);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(Json::parse(r.body_view())["paths"].size(), 2u);
+  // Incomplete, then each bound.
+  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\n", {}, req).state,
+            io::HttpParse::State::incomplete);
+  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\n\r\n", {}, req).status, 400);  // no Host
+  EXPECT_EQ(io::parse_http_request("GET / HTTP/2.0\r\n\r\n", {}, req).status, 505);
+  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n",
+                                   {}, req).status, 501);
+  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {},
+                                   req).status, 413);
+  EXPECT_EQ(io::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
+            414);
 }
 
 }  // namespace
