@@ -25,7 +25,7 @@ void add_serve_options(CLI::App& cmd, ServeArgs& args) {
                  "Search time budget per request in ms: the default and the cap")
       ->check(CLI::Range(1.0, 600'000.0))
       ->default_str(std::to_string(int(l.max_time_limit_ms)));
-  cmd.add_option("--workers", l.threads, "Worker threads (requests served at the same time)")
+  cmd.add_option("--workers", l.threads, "Worker threads (searches run at the same time)")
       ->check(CLI::Range(1, 256))
       ->default_str(std::to_string(l.threads));
 }

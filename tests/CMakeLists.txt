@@ -62,7 +62,7 @@ endif()
 
 # The fuzz targets replayed on their seeds and on the inputs fuzzing found bugs with (fuzz/).
 set(TAUT_FUZZ_SOURCES fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer fuzz_ros_yaml fuzz_image
-                      fuzz_graph_diff)
+                      fuzz_graph_diff fuzz_server)
 set(TAUT_FUZZ_REPLAY_SOURCES test_fuzz_replay.cpp)
 foreach(f IN LISTS TAUT_FUZZ_SOURCES)
   set(src ${PROJECT_SOURCE_DIR}/fuzz/${f}.cpp)
@@ -71,7 +71,7 @@ foreach(f IN LISTS TAUT_FUZZ_SOURCES)
   list(APPEND TAUT_FUZZ_REPLAY_SOURCES ${src})
 endforeach()
 add_executable(test_fuzz_replay ${TAUT_FUZZ_REPLAY_SOURCES})
-target_link_libraries(test_fuzz_replay PRIVATE taut_testlib GTest::gtest_main)
+target_link_libraries(test_fuzz_replay PRIVATE taut_testlib taut_server GTest::gtest_main)
 target_compile_definitions(test_fuzz_replay PRIVATE
   TAUT_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz"
   TAUT_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions")
@@ -95,7 +95,7 @@ endif()
 # The taut program itself, one ctest entry per group of cases (tests/test_cli.py).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  foreach(group IN ITEMS Basics Graph Paths Batch Check Constraints)
+  foreach(group IN ITEMS Basics Graph Cache Paths Batch Check Constraints)
     add_test(NAME cli_${group}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                      $<TARGET_FILE:taut_cli> ${PROJECT_SOURCE_DIR} ${group})

@@ -20,6 +20,7 @@ int fuzz_answer_input(const uint8_t*, size_t);
 int fuzz_ros_yaml_input(const uint8_t*, size_t);
 int fuzz_image_input(const uint8_t*, size_t);
 int fuzz_graph_diff_input(const uint8_t*, size_t);
+int fuzz_server_input(const uint8_t*, size_t);
 }
 
 namespace taut {
@@ -36,6 +37,7 @@ const Case kTargets[] = {
     {"fuzz_map", fuzz_map_input},
     {"fuzz_scenario", fuzz_scenario_input},
     {"fuzz_graph_file", fuzz_graph_file_input},
+    {"fuzz_server", fuzz_server_input},
     {"fuzz_answer", fuzz_answer_input},
     {"fuzz_ros_yaml", fuzz_ros_yaml_input},
     {"fuzz_image", fuzz_image_input},
