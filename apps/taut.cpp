@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,8 +52,40 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// Control characters (from a file name an answer gives, say) are escaped as in InputError, so a
+// warning stays one line and cannot drive the terminal.
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u != 0x7f) {
+      out.push_back(ch);
+    } else {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", u);
+      out += esc;
+    }
+  }
+  return out;
+}
+
 void warn(const std::string& message) {
-  std::cerr << "taut: warning: " << message << "\n";
+  std::cerr << "taut: warning: " << escaped(message) << "\n";
+}
+
+// Each command's options take their last value when repeated (CLI11's own message for a
+// repeated option is "At Most 1 required but received 2"); given_once refuses the repetition.
+void take_last(CLI::App* cmd) {
+  cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+}
+
+void given_once(const CLI::App& cmd) {
+  for (const CLI::Option* opt : cmd.get_options()) {
+    if (opt->get_expected_min() == 0 || opt->get_items_expected_max() > 1) continue;  // flags, --avoid
+    if (opt->count() > 1)
+      throw UsageError(opt->get_name() + " given " + std::to_string(opt->count()) +
+                       " times: give it once");
+  }
 }
 
 std::string format(const char* fmt, double v) {
@@ -174,6 +207,7 @@ struct GraphArgs {
   std::string cache;
   unsigned threads = 0;
   bool strict = false;
+  uint64_t max_graph_mb = 1024;
 };
 
 void add_graph_options(CLI::App& cmd, GraphArgs& args) {
@@ -187,6 +221,12 @@ void add_graph_options(CLI::App& cmd, GraphArgs& args) {
       ->default_str("0");
   cmd.add_flag("--strict", args.strict,
                "A stale or corrupt --graph file is an error (exit 3) instead of a warning");
+  cmd.add_option("--max-graph-mb", args.max_graph_mb,
+                 "Memory budget of the tangent graph in MB (0: none); a larger graph is refused "
+                 "before it is built")
+      ->type_name("MB")
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 24))
+      ->default_str("1024");
 }
 
 struct ObtainedGraph {
@@ -203,13 +243,43 @@ size_t file_size_or_zero(const std::string& path) {
   return ec ? 0 : size_t(n);
 }
 
-ObtainedGraph obtain_graph(const Grid& grid, const GraphArgs& args) {
+// Builds the graph within the --max-graph-mb budget; a graph above it or a failed allocation is
+// an InputError naming the map.
+TangentGraph build_graph(const Grid& grid, const GraphArgs& args, const std::string& map) {
+  try {
+    return TangentGraph::build(grid, {args.threads, args.max_graph_mb << 20});
+  } catch (const GraphTooLarge& e) {
+    const uint64_t mb = (e.bytes() + (1 << 20) - 1) >> 20;
+    if (e.directed_edges > std::numeric_limits<EdgeId>::max())
+      throw InputError(map, 0,
+                       "the tangent graph has " + std::to_string(e.directed_edges / 2) +
+                           " edges, more than 32-bit edge ids can hold");
+    // The scan stops at the budget at a point that depends on the threads' timing: the
+    // message then names the budget only, so that it is the same every time.
+    if (e.lower_bound)
+      throw InputError(map, 0,
+                       "the tangent graph (" + std::to_string(e.nodes) +
+                           " nodes) would take more than the budget of " +
+                           std::to_string(args.max_graph_mb) +
+                           " MB (raise it with --max-graph-mb)");
+    throw InputError(map, 0,
+                     "the tangent graph would take about " + std::to_string(mb) + " MB (" +
+                         std::to_string(e.nodes) + " nodes, about " +
+                         std::to_string(e.directed_edges / 2) + " edges), above the budget of " +
+                         std::to_string(args.max_graph_mb) + " MB (raise it with --max-graph-mb)");
+  } catch (const std::bad_alloc&) {
+    throw InputError(map, 0, "out of memory while building the tangent graph");
+  }
+}
+
+ObtainedGraph obtain_graph(const Grid& grid, const GraphArgs& args, const std::string& map) {
   ObtainedGraph out;
+  // Only a missing file or a graph file may be written: anything else is refused before the
+  // graph is built or loaded (a map given as --graph would be destroyed).
+  if (!args.cache.empty()) io::graph_write_target(args.cache);
   if (!args.cache.empty() && fs::exists(args.cache)) {
     const auto t0 = Clock::now();
     try {
-      if (fs::is_directory(args.cache))
-        throw InputError(args.cache, 0, "is a directory, not a graph file");
       out.graph = io::load_graph(args.cache, grid);
       out.ms = ms_since(t0);
       out.loaded = true;
@@ -222,7 +292,7 @@ ObtainedGraph obtain_graph(const Grid& grid, const GraphArgs& args) {
     }
   }
   const auto t0 = Clock::now();
-  out.graph = TangentGraph::build(grid, {args.threads});
+  out.graph = build_graph(grid, args, map);
   out.ms = ms_since(t0);
   if (!args.cache.empty()) {
     try {
@@ -242,20 +312,46 @@ struct GraphCommand {
   MapArgs map;
   GraphArgs graph;
   std::string output;
+  std::string verify;
   bool json = false;
 };
 
 void add_graph_command(CLI::App& app, GraphCommand& c) {
   CLI::App* cmd = app.add_subcommand("graph", "Build the tangent graph of a map and save it");
+  take_last(cmd);
   add_map_options(*cmd, c.map);
   cmd->add_option("-o,--output", c.output, "Write the graph file here")->type_name("FILE");
+  cmd->add_option("--verify", c.verify,
+                  "Check every node, edge and successor range of this graph file against a "
+                  "fresh build of the map")
+      ->type_name("FILE");
   add_graph_options(*cmd, c.graph);
   cmd->add_flag("--json", c.json, "Print one JSON object (nodes, edges, time, file) on stdout");
 }
 
-int run_graph(const GraphCommand& c) {
+// taut graph MAP --verify FILE: the file against a fresh build, array by array.
+int run_verify(const GraphCommand& c) {
+  if (!c.output.empty() || !c.graph.cache.empty())
+    throw UsageError("--verify checks a graph file: leave out -o and --graph");
   const io::LoadedMap map = load_map(c.map);
-  ObtainedGraph g = obtain_graph(map.grid, c.graph);
+  const auto t0 = Clock::now();
+  const TangentGraph loaded = io::load_graph(c.verify, map.grid);
+  const TangentGraph built = build_graph(map.grid, c.graph, map.path);
+  const std::string diff = io::compare_graphs(loaded, built);
+  if (!diff.empty())
+    throw InputError(c.verify, 0, "differs from a fresh build of " + map.path + ": " + diff);
+  std::cout << c.verify << ": ok, " << loaded.node_count() << " nodes, " << loaded.edge_count()
+            << " edges and every successor range equal a fresh build of " << map.path << " ("
+            << format("%.3f", ms_since(t0)) << " ms)\n";
+  return kOk;
+}
+
+int run_graph(const GraphCommand& c) {
+  if (!c.verify.empty()) return run_verify(c);
+  // -o is checked before anything is built: only a missing file or a graph file is replaced.
+  if (!c.output.empty()) io::graph_write_target(c.output);
+  const io::LoadedMap map = load_map(c.map);
+  ObtainedGraph g = obtain_graph(map.grid, c.graph, map.path);
   if (!c.output.empty() &&
       !(g.loaded && fs::exists(c.output) && fs::equivalent(c.output, g.file))) {
     io::save_graph(g.graph, c.output);
@@ -308,6 +404,7 @@ struct PathsCommand {
 
 void add_paths_command(CLI::App& app, PathsCommand& c) {
   CLI::App* cmd = app.add_subcommand("paths", "Find up to K topologically distinct paths");
+  take_last(cmd);
   c.cmd = cmd;
   add_map_options(*cmd, c.map);
   cmd->add_option("--start", c.start, "Start cell X,Y (column,row, as in .scen files)")
@@ -392,6 +489,14 @@ void validate_paths_usage(const PathsCommand& c) {
   if (!(c.time_limit_ms >= 0))
     throw UsageError("--time-limit must be 0 (none) or a positive number of ms, found " +
                      format("%g", c.time_limit_ms));
+  if (c.cmd->count("--max-partial")) {
+    // CLI11 saturates an integer beyond long long to its largest value instead of refusing it.
+    const std::string text = c.cmd->get_option("--max-partial")->as<std::string>();
+    long long v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+      throw UsageError("Could not convert: --max-partial = " + text + " (see taut --help)");
+  }
   if (c.max_partial < 1)
     throw UsageError("--max-partial must be at least 1, found " + std::to_string(c.max_partial));
   if (c.cmd->count("--max-turn") && !(c.max_turn > 0 && c.max_turn <= 180))
@@ -479,7 +584,7 @@ int run_paths(const PathsCommand& c) {
     check_end(map.grid, *start, "--start", map.path);
     check_end(map.grid, *goal, "--goal", map.path);
   }
-  const ObtainedGraph g = obtain_graph(map.grid, c.graph);
+  const ObtainedGraph g = obtain_graph(map.grid, c.graph, map.path);
   if (!c.scen.empty()) return run_batch(c, map, g);
 
   io::AnswerInfo a;
@@ -535,6 +640,7 @@ struct CheckCommand {
 
 void add_check_command(CLI::App& app, CheckCommand& c) {
   CLI::App* cmd = app.add_subcommand("check", "Verify an answer JSON (its own or anyone's)");
+  take_last(cmd);
   add_map_options(*cmd, c.map);
   cmd->add_option("ANSWER", c.answer, "Answer JSON, as written by taut paths --json")
       ->required()
@@ -589,7 +695,7 @@ void add_serve_command(CLI::App& app, ServeCommand& c) {
 
 int run_serve(const ServeCommand& c) {
   const io::LoadedMap map = load_map(c.map);
-  ObtainedGraph g = obtain_graph(map.grid, c.graph);
+  ObtainedGraph g = obtain_graph(map.grid, c.graph, map.path);
   return app::run_server(c.serve, std::make_shared<const TangentGraph>(std::move(g.graph)),
                          {map.path, map.frame, g.ms});
 }
@@ -644,6 +750,7 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   try {
+    for (const CLI::App* cmd : app.get_subcommands()) given_once(*cmd);
     if (app.got_subcommand("graph")) return run_graph(graph);
     if (app.got_subcommand("paths")) return run_paths(paths);
     if (app.got_subcommand("check")) return run_check(check);

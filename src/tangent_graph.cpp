@@ -316,23 +316,55 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
   // As many as parallel_for uses, before anything is allocated per thread.
   threads = unsigned(std::clamp<size_t>(threads, 1, std::max<size_t>(1, n / 64)));
+  const uint64_t budget = options.max_bytes;
+  if (budget && graph_bytes(n, 0) > budget) throw GraphTooLarge(n, 0, budget, true);
   std::vector<VisibilityScanner::ScanBuffer> buffers(threads);
   // Every edge is found once, from its upper end (or its left end when horizontal): a
   // non-horizontal edge joins two corners of the same type t, and from the upper one it lies in
   // the downward side quadrant (-t, +1); the other side quadrant points up.
-  std::vector<std::vector<NodeId>> lower(n);
-  parallel_for(n, threads, [&](size_t u, unsigned worker) {
+  auto scan = [&](size_t u, std::vector<NodeId>& out, VisibilityScanner::ScanBuffer& buffer) {
     const Node& nu = g.nodes_[u];
     const Point pu = nu.point();
-    auto& out = lower[u];
     auto visit = [&](int vx, int vy) {
       const int64_t v = g.node_at(vx, vy);
       if (tangent_direction(g.nodes_[v].quadrant, vertex_point(vx, vy) - pu))
         out.push_back(NodeId(v));
     };
-    g.scanner_.scan_quadrant(pu, -nu.quadrant.type(), 1, true, buffers[worker], visit);
+    g.scanner_.scan_quadrant(pu, -nu.quadrant.type(), 1, true, buffer, visit);
     g.scanner_.scan_horizontal(pu, 1, visit);
+  };
+  constexpr size_t kSamples = 1024;
+  if (budget && n > 4 * kSamples) {
+    // An estimate first from every (n / kSamples)-th node, about 1/1000 of the build's time, so
+    // that a graph far above the budget is refused at once.
+    const size_t stride = n / kSamples;
+    std::vector<NodeId> out;
+    uint64_t found = 0, sampled = 0;
+    for (size_t u = stride / 2; u < n; u += stride, ++sampled) {
+      out.clear();
+      scan(u, out, buffers[0]);
+      found += out.size();
+    }
+    const uint64_t estimate = 2 * found * n / std::max<uint64_t>(1, sampled);
+    if (graph_bytes(n, estimate) > budget) throw GraphTooLarge(n, estimate, budget, false);
+  }
+  // While scanning, the edges found so far: the scan stops once they exceed the budget.
+  std::atomic<uint64_t> found{0};
+  std::atomic<bool> over{false};
+  std::vector<std::vector<NodeId>> lower(n);
+  parallel_for(n, threads, [&](size_t u, unsigned worker) {
+    if (over.load(std::memory_order_relaxed)) return;
+    scan(u, lower[u], buffers[worker]);
+    if (budget) {
+      const uint64_t total = found.fetch_add(lower[u].size()) + lower[u].size();
+      if (graph_bytes(n, 2 * total) > budget) over.store(true);
+    }
   });
+  if (over.load()) throw GraphTooLarge(n, 2 * found.load(), budget, true);
+  uint64_t undirected = 0;
+  for (const auto& list : lower) undirected += list.size();
+  if (2 * undirected > std::numeric_limits<EdgeId>::max())  // edge ids are 32 bits
+    throw GraphTooLarge(n, 2 * undirected, budget, false);
   std::vector<EdgeId> degree(n + 1, 0);
   for (size_t u = 0; u < n; ++u) {
     degree[u] += EdgeId(lower[u].size());

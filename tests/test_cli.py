@@ -144,7 +144,6 @@ class Graph(Base):
             "checksum mismatch": good[:60] + bytes([good[60] ^ 1]) + good[61:],
             "truncated at byte 100": good[:100],
             "format version 9, expected 1": good[:8] + b"\x09" + good[9:],
-            "wrong magic": b"X" + good[1:],
         }
         for problem, data in cases.items():
             with open(gfile, "wb") as f:
@@ -159,6 +158,13 @@ class Graph(Base):
             self.assertIn("warning", err)
             self.assertIn(problem, err)
             self.assertEqual(open(gfile, "rb").read(), good, problem)
+        # A file that is not a graph file is never overwritten, --strict or not.
+        with open(gfile, "wb") as f:
+            f.write(b"X" + good[1:])
+        for strict in ([], ["--strict"]):
+            self.expect_error(3, ["paths", BLOCK, "--start", "0,2", "--goal", "6,2", "--graph",
+                                  gfile, *strict], gfile, "wrong magic", "refusing to overwrite")
+            self.assertEqual(open(gfile, "rb").read(), b"X" + good[1:])
         # A file made for another map is stale.
         other = self.path("other.tgraph")
         self.assertEqual(run("graph", WALL, "-o", other)[0], 0)
@@ -170,6 +176,74 @@ class Graph(Base):
         self.assertFalse(json.loads(out)["loaded"])
         rc, out, err = run("graph", BLOCK, "--graph", other, "--json")
         self.assertTrue(json.loads(out)["loaded"])  # rewritten for this map
+
+
+class Cache(Base):
+    """The graph cache never destroys what it did not write, and two writers do not collide."""
+
+    def copy_map(self):
+        m = self.path("m.map")
+        shutil.copy(BLOCK, m)
+        return m, open(m, "rb").read()
+
+    def test_map_survives_being_named_as_the_cache(self):
+        m, text = self.copy_map()
+        for args in (["paths", m, "--start", "0,2", "--goal", "6,2", "--graph", m],
+                     ["graph", m, "--graph", m], ["graph", m, "-o", m]):
+            self.expect_error(3, args, m, "not a taut graph file", "refusing to overwrite it")
+            self.assertEqual(open(m, "rb").read(), text, args)
+        self.assertEqual(sorted(os.listdir(self.dir)), ["m.map"])  # no temporary left behind
+
+    def test_special_files_are_never_written(self):
+        fifo = self.path("f.tgraph")
+        os.mkfifo(fifo)
+        for target, kind in ((fifo, "a fifo"), ("/dev/null", "a character device"),
+                             (self.dir, "a directory")):
+            for args in (["graph", BLOCK, "-o", target], ["graph", BLOCK, "--graph", target]):
+                self.expect_error(3, args, target, "is " + kind, "refusing to write")
+        link = self.path("l.tgraph")
+        os.symlink("/dev/null", link)
+        self.expect_error(3, ["graph", BLOCK, "-o", link], link, "a character device")
+        dangling = self.path("d.tgraph")
+        os.symlink(self.path("missing/x"), dangling)
+        self.expect_error(3, ["graph", BLOCK, "-o", dangling], dangling, "a missing file")
+
+    def test_symlink_to_a_graph_file_keeps_the_link(self):
+        real, link = self.path("real.tgraph"), self.path("link.tgraph")
+        self.assertEqual(run("graph", WALL, "-o", real)[0], 0)
+        os.symlink("real.tgraph", link)
+        rc, out, err = run("graph", BLOCK, "--graph", link)  # stale: rebuilt, written through
+        self.assertEqual(rc, 0, err)
+        self.assertTrue(os.path.islink(link))
+        rc, out, err = run("graph", BLOCK, "--graph", real, "--json")
+        self.assertTrue(json.loads(out)["loaded"], err)
+
+    def test_concurrent_cache_writes_both_succeed(self):
+        gfile = self.path("b.tgraph")
+        for attempt in range(5):
+            if os.path.exists(gfile):
+                os.remove(gfile)
+            procs = [subprocess.Popen([TAUT, "graph", maps("Berlin_1_256.map"), "--graph", gfile],
+                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                     for _ in range(4)]
+            for p in procs:
+                out, err = p.communicate(timeout=120)
+                self.assertEqual(p.returncode, 0, err)
+                self.assertEqual(err, "")
+            self.assertEqual(sorted(os.listdir(self.dir)), ["b.tgraph"])
+            rc, out, err = run("graph", maps("Berlin_1_256.map"), "--graph", gfile, "--json",
+                               "--strict")
+            self.assertEqual(rc, 0, err)
+            self.assertTrue(json.loads(out)["loaded"])
+
+    def test_verify(self):
+        gfile = self.path("b.tgraph")
+        self.assertEqual(run("graph", BERLIN, "-o", gfile)[0], 0)
+        rc, out, err = run("graph", BERLIN, "--verify", gfile)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("ok, 1631 nodes, 13501 edges and every successor range equal", out)
+        self.expect_error(3, ["graph", BLOCK, "--verify", gfile], gfile, "made for a 256x256 map")
+        self.expect_error(2, ["graph", BERLIN, "--verify", gfile, "-o", gfile], "--verify")
 
 
 class Paths(Base):
@@ -300,6 +374,18 @@ class Batch(Base):
 
 
 class Check(Base):
+    def test_map_name_in_warning_is_escaped(self):
+        rc, out, _ = run("paths", BLOCK, "--start", "0,2", "--goal", "6,2", "--json", "-")
+        a = json.loads(out)
+        a["map"]["file"] = "evil\x1b]0;owned\x07\n.map"
+        answer = self.path("a.json")
+        with open(answer, "w") as f:
+            json.dump(a, f)
+        rc, out, err = run("check", BLOCK, answer)
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(err, "taut: warning: %s names map evil\\x1b]0;owned\\x07\\x0a.map, "
+                         "checking it against cli_block.map\n" % answer)
+
     def write(self, obj):
         name = self.path("answer.json")
         with open(name, "w") as f:

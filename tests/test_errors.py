@@ -145,6 +145,42 @@ P1 = '{"rank": 1, "length": 6.130648586880582, "waypoints": [[0.5, 2.5], [2, 3],
 P1_AS_P0 = P0.replace('"rank": 0', '"rank": 1')
 
 SIZE = "is larger than the limit of 268435456"
+FIFO = object()  # write_files makes a fifo for this content
+
+
+def pinch(w):
+    """A w x w map of diagonal pinch pairs (two blocked cells touching at a corner) every 4 cells:
+    a few corners, and a tangent graph of almost all pairs of them."""
+    rows = [["."] * w for _ in range(w)]
+    for y in range(0, w - 1, 4):
+        for x in range(0, w - 1, 4):
+            rows[y][x] = rows[y + 1][x + 1] = "@"
+    return map_of(w, w, "".join("".join(r) + "\n" for r in rows))
+
+
+PINCH64, PINCH128 = pinch(64), pinch(128)
+
+
+def crafted_graph(folder):
+    """The good graph file with the first edge's successor range emptied and the checksum
+    recomputed: every cheap check on loading passes."""
+    data = bytearray(good_graph(folder))
+    n, d = struct.unpack_from("<QQ", data, 32)
+    at = 52 + 16 * n + 4 * d
+    begin, _ = struct.unpack_from("<II", data, at)
+    struct.pack_into("<II", data, at, begin, begin)  # an empty range, inside the target's edges
+    h = 0xcbf29ce484222325
+    for b in data[:-8]:
+        h = ((h ^ b) * 0x100000001b3) & 0xffffffffffffffff
+    struct.pack_into("<Q", data, len(data) - 8, h)
+    return bytes(data)
+
+
+def refused(what, content, problem):
+    """A cache file that is no graph file: never overwritten, with or without --strict."""
+    files = {"block.map": BLOCK, "c.tgraph": content}
+    return [C("Graph", what + ", `--strict`", files, QG + ["--strict"], 3, "taut: c.tgraph: " + problem),
+            C("Graph", what, files, QG, 3, "taut: c.tgraph: " + problem)]
 
 CASES = [
     # ---- MovingAI maps ----
@@ -197,6 +233,17 @@ CASES = [
     C("Map", "bad map with `paths`", {"m.map": map_of(2, 3, "...\n.x.\n")},
       ["paths", "m.map", "--start", "0,0", "--goal", "1,0"], 3,
       "taut: m.map:6: unknown map character 'x' in column 1 (expected one of .GS@OTW)"),
+    C("Map", "a device", {}, ["graph", "/dev/zero"], 3,
+      "taut: /dev/zero: is a character device, not a regular file"),
+    C("Map", "a fifo (refused without waiting for a writer)", {"f.map": FIFO}, ["graph", "f.map"],
+      3, "taut: f.map: is a fifo, not a regular file"),
+    m("70 KB of blank lines after a 2 x 2 map (refused before reading them)",
+      map_of(2, 2, "..\n..\n") + "\n" * 70000,
+      "taut: m.map: file is 70039 bytes, more than a 2x2 map can hold (at most 65577 bytes)"),
+    m("a 2 x 2 header on a 4 GiB sparse file (refused before reading it)",
+      (map_of(2, 2, "..\n..\n").encode(), 4 << 30),
+      "taut: m.map: file is 4294967296 bytes, more than a 2x2 map can hold (at most 65577 "
+      "bytes)"),
     C("Map", "bad map with `check`", {"m.map": "", "a.json": "{}"}, ["check", "m.map", "a.json"], 3,
       "taut: m.map: empty file: expected a MovingAI map"),
 
@@ -239,6 +286,11 @@ CASES = [
       "taut: s.scen:1: expected 'version 1', found '\\xd2\\xa6\\xe5\\x8c\\x92\\x98\\xdd\\x8e"
       "\\xb6\\x89\\x96\\xef\\xeb\\x91\\xbd\\x97\\xec\\x8f\\x9f\\xb9\\x8f\\xe5\\x8c\\xb8"
       "\\x8b\\xa2\\xca\\xeb\\xa4\\x9e\\xce\\xae\\x9a\\xb0\\xdf\\x98\\x90\\x8f\\xb4\\xff'"),
+    C("Scenario", "a device", B, ["paths", "block.map", "--scen", "/dev/zero"], 3,
+      "taut: /dev/zero: is a character device, not a regular file"),
+    s("larger than 64 MiB (sparse, refused before reading)", (b"version 1\n", (64 << 20) + 1),
+      "taut: s.scen: file is 67108865 bytes, larger than the limit of 67108864 bytes for a "
+      "scenario file"),
     C("Scenario", "missing file", B, ["paths", "block.map", "--scen", "none.scen"], 3,
       "taut: none.scen: cannot open file"),
 
@@ -253,8 +305,10 @@ CASES = [
     *g("the checksum corrupted", flip(219, 0x80), "checksum mismatch (the file is corrupt)"),
     *g("node count corrupted", flip(32, 0x40), "corrupt header: 68 nodes, a 7x5 map has at most 48"),
     *g("format version 9", set_byte(8, 9), "format version 9, expected 1"),
-    *g("wrong magic", set_byte(0, ord("X")), "not a taut graph file (wrong magic bytes)"),
-    *g("binary garbage", garbage(300), "not a taut graph file (wrong magic bytes)"),
+    *refused("wrong magic", set_byte(0, ord("X")),
+             "not a taut graph file (wrong magic bytes): refusing to overwrite it"),
+    *refused("binary garbage", garbage(300),
+             "not a taut graph file (wrong magic bytes): refusing to overwrite it"),
     *g("made for another map (5x3)", graph_of(WALL),
        "made for a 5x3 map with hash 0x8299bbdfe73b6b13, this map is 7x5 with hash "
        "0x0df27e3568f820a7"),
@@ -262,7 +316,34 @@ CASES = [
        "made for a 7x5 map with hash 0x835ace351a7835f7, this map is 7x5 with hash "
        "0x0df27e3568f820a7"),
     C("Graph", "a directory, `--strict`", {"block.map": BLOCK, "c.tgraph/x": ""},
-      QG + ["--strict"], 3, "taut: c.tgraph: is a directory, not a graph file"),
+      QG + ["--strict"], 3,
+      "taut: c.tgraph: is a directory, not a graph file: refusing to write over it"),
+    C("Graph", "a directory", {"block.map": BLOCK, "c.tgraph/x": ""}, QG, 3,
+      "taut: c.tgraph: is a directory, not a graph file: refusing to write over it"),
+    C("Graph", "`--graph` names the map itself (the map is kept)", B,
+      Q + ["--graph", "block.map"], 3,
+      "taut: block.map: not a taut graph file (wrong magic bytes): refusing to overwrite it"),
+    C("Graph", "`--graph` a device", B, Q + ["--graph", "/dev/null"], 3,
+      "taut: /dev/null: is a character device, not a graph file: refusing to write over it"),
+    C("Graph", "`-o` names a file that is not a graph file", {"block.map": BLOCK, "notes.txt": "x"},
+      ["graph", "block.map", "-o", "notes.txt"], 3,
+      "taut: notes.txt: not a taut graph file (wrong magic bytes): refusing to overwrite it"),
+    C("Graph", "`-o` a device", B, ["graph", "block.map", "-o", "/dev/null"], 3,
+      "taut: /dev/null: is a character device, not a graph file: refusing to write over it"),
+    C("Graph", "graph above `--max-graph-mb` (the scan stops at the budget)",
+      {"p.map": PINCH64}, ["graph", "p.map", "--max-graph-mb", "1"], 3,
+      "taut: p.map: the tangent graph (1473 nodes) would take more than the budget of 1 MB "
+      "(raise it with --max-graph-mb)"),
+    C("Graph", "graph above `--max-graph-mb` (estimated from a sample of the nodes)",
+      {"p.map": PINCH128}, ["paths", "p.map", "--start", "2,2", "--goal", "10,10",
+                            "--max-graph-mb", "4"], 3,
+      "taut: p.map: the tangent graph would take about 31 MB (6017 nodes, about 574651 edges), "
+      "above the budget of 4 MB (raise it with --max-graph-mb)"),
+    C("Graph", "`--verify` a file that is not the fresh build", {"block.map": BLOCK,
+                                                                "o.tgraph": crafted_graph},
+      ["graph", "block.map", "--verify", "o.tgraph"], 3,
+      "taut: o.tgraph: differs from a fresh build of block.map: the taut successors of directed "
+      "edge 0 are 2..2, in the fresh build 2..3"),
     C("Graph", "cache cannot be written", B, Q + ["--graph", "no/such/dir/c.tgraph"], 0,
       "taut: warning: no/such/dir/c.tgraph: cannot write file: No such file or directory; the "
       "graph is not cached"),
@@ -303,7 +384,19 @@ CASES = [
     a("a rank out of order", GOOD_ANSWER % P1, 3,
       "taut: a.json: paths[0].rank must be 0 (paths are listed by rank)"),
     a("deeply nested arrays", "[" * 100000 + "]" * 100000, 3,
-      "taut: a.json: the answer must be a JSON object"),
+      "taut: a.json:1: malformed JSON: nested deeper than 64 levels"),
+    a("deeply nested value, then another key (200 KB)",
+      GOOD_ANSWER.replace('"k": 2', '"x": ' + "[" * 100000 + "]" * 100000 + ', "k": 2') % P0, 3,
+      "taut: a.json:1: malformed JSON: nested deeper than 64 levels"),
+    a("nested 65 deep inside a string is fine, outside it is not",
+      GOOD_ANSWER.replace('"k": 2', '"s": "' + "[" * 65 + '",\n"x": ' + "[" * 65 + "]" * 65) % P0,
+      3, "taut: a.json:2: malformed JSON: nested deeper than 64 levels"),
+    C("Answer", "larger than 64 MiB (sparse, refused before reading)",
+      {"block.map": BLOCK, "a.json": (b"{", (64 << 20) + 1)}, ["check", "block.map", "a.json"], 3,
+      "taut: a.json: file is 67108865 bytes, larger than the limit of 67108864 bytes for an "
+      "answer JSON"),
+    C("Answer", "a device", B, ["check", "block.map", "/dev/zero"], 3,
+      "taut: /dev/zero: is a character device, not a regular file"),
     a("binary garbage", garbage(30, 3), 3, "taut: a.json:1: malformed JSON: syntax error while "
       "parsing value - invalid literal; last read: '\\xbc'"),
     a("fails a check: two paths in one class", GOOD_ANSWER % (P0 + ", " + P1_AS_P0), 1,
@@ -325,6 +418,13 @@ CASES = [
       "taut: m.yaml:3: YAML syntax error: end of sequence flow not found"),
     r("YAML nested 100000 deep", {"m.yaml": "image: " + "[" * 100000 + "]" * 100000},
       "taut: m.yaml:1: YAML syntax error: nested deeper than 500 levels"),
+    r("YAML larger than 1 MiB (sparse, refused before reading)",
+      {"m.yaml": (yaml().encode(), (1 << 20) + 1)},
+      "taut: m.yaml: file is 1048577 bytes, larger than the limit of 1048576 bytes for a "
+      "map_server YAML"),
+    r("image a device", {"m.yaml": yaml(image="/dev/zero")},
+      "taut: m.yaml:1: cannot read the image '/dev/zero' named by key 'image': is a character "
+      "device, not a regular file"),
     r("key missing", {"m.yaml": yaml().replace("resolution: 0.05\n", "")},
       "taut: m.yaml: missing key 'resolution' (a map_server YAML needs image, resolution, "
       "origin, negate, occupied_thresh, free_thresh)"),
@@ -444,6 +544,12 @@ CASES = [
       "taut: Could not convert: --time-limit = soon (see taut --help)"),
     u("partial-path cap zero", Q + ["--max-partial", "0"],
       "taut: --max-partial must be at least 1, found 0"),
+    u("partial-path cap beyond any integer", Q + ["--max-partial", "99999999999999999999"],
+      "taut: Could not convert: --max-partial = 99999999999999999999 (see taut --help)"),
+    u("`--start` given twice", Q + ["--start", "1,2"], "taut: --start given 2 times: give it once"),
+    u("`-k` given twice", Q + ["-k", "3", "-k", "4"], "taut: --k given 2 times: give it once"),
+    u("graph budget negative", Q + ["--max-graph-mb", "-1"],
+      "taut: --max-graph-mb: Value -1 not in range 0 to 16777216 (see taut --help)"),
     u("unknown search", Q + ["--search", "fast"],
       "taut: --search: fast not in {best,paper} (see taut --help)"),
     u("coordinate with `;`", ["paths", "block.map", "--start", "0;2", "--goal", "6,2"],
@@ -495,10 +601,18 @@ def write_files(folder, files):
     for name, content in files.items():
         path = os.path.join(folder, name)
         os.makedirs(os.path.dirname(path), exist_ok=True)
+        if content is FIFO:
+            os.mkfifo(path)
+            continue
         if callable(content):
             content = content(folder)
+        size = None
+        if isinstance(content, tuple):  # (first bytes, size): a sparse file
+            content, size = content
         with open(path, "wb") as f:
             f.write(content.encode() if isinstance(content, str) else content)
+            if size is not None:
+                f.truncate(size)
 
 
 class Base(unittest.TestCase):
@@ -556,6 +670,12 @@ class Sweep(Base):
             self.assertTrue(err.startswith("taut: c.tgraph: ") and err.count("\n") == 1, err)
             if k % 4:
                 continue  # the rebuild, on every fourth variant
+            if not good.startswith(data[:8]):  # no graph file: refused, never overwritten
+                code, _, err = run(self.dir, *QG)
+                self.assertEqual(code, 3, err)
+                self.assertTrue(err.endswith(": refusing to overwrite it\n"), err)
+                self.assertEqual(open(os.path.join(self.dir, "c.tgraph"), "rb").read(), data)
+                continue
             code, _, err = run(self.dir, *QG)
             self.assertEqual(code, 0, err)
             self.assertTrue(err.startswith("taut: warning: c.tgraph: ") and err.count("\n") == 1)

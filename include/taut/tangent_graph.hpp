@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "taut/geometry.hpp"
@@ -31,6 +33,34 @@ struct Node {
 struct BuildOptions {
   /// Worker threads; 0 means all hardware threads.
   unsigned threads = 0;
+  /// Memory budget of the graph in bytes (graph_bytes); 0 means none. build() throws
+  /// GraphTooLarge before the edge arrays are allocated when the graph would exceed it.
+  uint64_t max_bytes = 0;
+};
+
+/// Bytes a graph with `nodes` nodes and `directed_edges` directed edges takes while it is built
+/// and after (48 per node, 28 per directed edge: the CSR arrays, lengths, successor ranges,
+/// reverses, and the build's per-node lists), without the map's own planes.
+constexpr uint64_t graph_bytes(uint64_t nodes, uint64_t directed_edges) {
+  return 48 * nodes + 28 * directed_edges;
+}
+
+/// @brief Thrown by TangentGraph::build when the graph would exceed BuildOptions::max_bytes.
+/// The builder knows it from a sample of the nodes (every n/1024-th one, scanned first: an
+/// estimate), or from the edges found so far while scanning (a lower bound).
+class GraphTooLarge : public std::runtime_error {
+ public:
+  GraphTooLarge(uint64_t nodes, uint64_t directed_edges, uint64_t budget, bool lower_bound)
+      : std::runtime_error("the tangent graph is larger than its memory budget"),
+        nodes(nodes),
+        directed_edges(directed_edges),
+        budget_bytes(budget),
+        lower_bound(lower_bound) {}
+  uint64_t bytes() const { return graph_bytes(nodes, directed_edges); }
+  uint64_t nodes;
+  uint64_t directed_edges;  ///< estimated (or, with lower_bound, found so far)
+  uint64_t budget_bytes;
+  bool lower_bound;  ///< true: at least this large (the scan stopped); false: an estimate
 };
 
 /// @brief The tangent graph with its taut-successor ranges; shareable across threads.
@@ -38,7 +68,8 @@ class TangentGraph {
  public:
   TangentGraph() = default;
 
-  /// Builds the graph with the row-band visibility scan, in parallel over nodes.
+  /// Builds the graph with the row-band visibility scan, in parallel over nodes. Throws
+  /// GraphTooLarge when options.max_bytes is set and the graph would exceed it.
   static TangentGraph build(const Grid& grid, const BuildOptions& options = {});
   /// Assembles a graph from its parts (used by the file loader and the reference builder); the
   /// adjacency lists are sorted and the successor ranges derived here. Each list in `adjacency`

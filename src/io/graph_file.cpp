@@ -1,7 +1,11 @@
 // graph_file.cpp: writing and validating the binary tangent-graph file (docs/graph-format.md).
 #include "taut/io/graph_file.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <bit>
+#include <cstdlib>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +15,7 @@
 #include <vector>
 
 #include "taut/errors.hpp"
+#include "taut/io/input_file.hpp"
 
 namespace taut::io {
 
@@ -234,26 +239,98 @@ TangentGraph decode_graph(std::string_view b, const Grid& grid, const std::strin
   });
 }
 
-void save_graph(const TangentGraph& graph, const std::string& path) {
-  const std::string bytes = encode_graph(graph);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(errno));
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw InputError(path, 0, "error while writing file");
-    }
-  }
+std::string compare_graphs(const TangentGraph& a, const TangentGraph& b) {
+  if (a.node_count() != b.node_count())
+    return std::to_string(a.node_count()) + " nodes, the fresh build has " +
+           std::to_string(b.node_count());
+  for (size_t u = 0; u < a.node_count(); ++u)
+    if (!(a.node(NodeId(u)) == b.node(NodeId(u))))
+      return "node " + std::to_string(u) + " differs";
+  if (a.targets().size() != b.targets().size())
+    return std::to_string(a.targets().size()) + " directed edges, the fresh build has " +
+           std::to_string(b.targets().size());
+  for (size_t u = 0; u < a.node_count(); ++u)
+    if (a.first_edge(NodeId(u)) != b.first_edge(NodeId(u)) ||
+        a.end_edge(NodeId(u)) != b.end_edge(NodeId(u)))
+      return "the out-edges of node " + std::to_string(u) + " differ in number";
+  for (size_t e = 0; e < a.targets().size(); ++e)
+    if (a.target(EdgeId(e)) != b.target(EdgeId(e)))
+      return "directed edge " + std::to_string(e) + " leads to node " +
+             std::to_string(a.target(EdgeId(e))) + ", in the fresh build to node " +
+             std::to_string(b.target(EdgeId(e)));
+  for (size_t e = 0; e < a.targets().size(); ++e)
+    if (a.succ_begin(EdgeId(e)) != b.succ_begin(EdgeId(e)) ||
+        a.succ_end(EdgeId(e)) != b.succ_end(EdgeId(e)))
+      return "the taut successors of directed edge " + std::to_string(e) + " are " +
+             std::to_string(a.succ_begin(EdgeId(e))) + ".." + std::to_string(a.succ_end(EdgeId(e))) +
+             ", in the fresh build " + std::to_string(b.succ_begin(EdgeId(e))) + ".." +
+             std::to_string(b.succ_end(EdgeId(e)));
+  return "";
+}
+
+std::string graph_write_target(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw InputError(path, 0, "cannot write file: " + ec.message());
+  const fs::file_status link = fs::symlink_status(path, ec);
+  if (ec || link.type() == fs::file_type::not_found) return path;  // nothing there: a new file
+  const std::string special = special_file_kind(path);
+  if (!special.empty())
+    throw InputError(path, 0, "is " + special + ", not a graph file: refusing to write over it");
+  const fs::file_status target = fs::status(path, ec);
+  if (ec || target.type() == fs::file_type::not_found)
+    throw InputError(path, 0,
+                     "is a symbolic link to a missing file: refusing to write a graph there");
+  // A regular file: only a graph file (or a prefix of its magic, such as an empty file, which
+  // holds nothing to lose) may be replaced.
+  {
+    const InputFile file(path);
+    const std::string head = file.read_prefix(kGraphMagic.size());
+    if (head != kGraphMagic.substr(0, head.size()))
+      throw InputError(path, 0,
+                       "not a taut graph file (wrong magic bytes): refusing to overwrite it");
+  }
+  if (link.type() == fs::file_type::symlink) {
+    const fs::path real = fs::canonical(path, ec);  // replace the file, keep the link
+    if (ec) throw InputError(path, 0, "cannot resolve the symbolic link: " + ec.message());
+    return real.string();
+  }
+  return path;
+}
+
+void save_graph(const TangentGraph& graph, const std::string& path) {
+  const std::string target = graph_write_target(path);
+  const std::string bytes = encode_graph(graph);
+  // A unique temporary name in the target's directory (two processes caching the same graph do
+  // not share it), renamed over the target: a reader never sees half a file.
+  const std::filesystem::path t(target);
+  const std::string dir = t.parent_path().empty() ? std::string(".") : t.parent_path().string();
+  std::string tmp = dir + "/." + t.filename().string() + ".tmp.XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(errno));
+  // mkstemp makes the file 0600; a cache file gets what a plain create would give it.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  auto fail = [&](const std::string& problem) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw InputError(path, 0, problem);
+  };
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) fail(std::string("error while writing file: ") + std::strerror(errno));
+    done += size_t(w);
+  }
+  if (::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    throw InputError(path, 0, std::string("error while writing file: ") + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(err));
   }
 }
 
@@ -261,26 +338,16 @@ TangentGraph load_graph(const std::string& path, const Grid& grid) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, 0, "is a directory, not a graph file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff end = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (end < 0 || !in) throw InputError(path, 0, "cannot read file");
-  const size_t size = size_t(end);
+  const InputFile in(path);  // a regular file, or an InputError
+  const size_t size = size_t(in.size());
   // The arrays are read straight into place: a big file is touched once, not copied.
   char head_bytes[kHeaderBytes] = {};
   const size_t head_size = std::min(size, kHeaderBytes);
-  in.read(head_bytes, std::streamsize(head_size));
-  if (size_t(in.gcount()) != head_size) throw InputError(path, 0, "error while reading file");
+  in.read(0, head_bytes, head_size);
   const std::string_view head(head_bytes, head_size);
   const Layout l = check_header(head, size, path);
   return decode_body(head, l, grid, path, [&](size_t at, void* dst, size_t n) {
-    in.read(static_cast<char*>(dst), std::streamsize(n));
-    if (size_t(in.gcount()) != n)
-      throw InputError(path, 0,
-                       "truncated at byte " + std::to_string(at + in.gcount()) +
-                           " (the file shrank while it was read)");
+    in.read(at, dst, n);
   });
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "taut/errors.hpp"
+#include "taut/io/input_file.hpp"
 #include "taut/io/movingai.hpp"
 
 namespace taut::io {
@@ -260,7 +261,7 @@ Image decode_image(std::string_view data, const std::string& name) {
 }
 
 Image read_image(const std::string& path) {
-  return decode_image(read_file(path), path);
+  return decode_image(read_file_capped(path, kMaxImageFileBytes, "an image"), path);
 }
 
 }  // namespace taut::io

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "taut/errors.hpp"
+#include "taut/io/input_file.hpp"
 #include "taut/io/movingai.hpp"
 
 namespace taut::io {
@@ -212,10 +213,40 @@ std::string format_json(const Json& value) {
   return out;
 }
 
+void check_json_depth(std::string_view text, const std::string& name, int max_depth) {
+  int depth = 0, line = 1;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth)
+        throw InputError(name, line,
+                         "malformed JSON: nested deeper than " + std::to_string(max_depth) +
+                             " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;  // unbalanced brackets are the parser's to report
+    }
+  }
+}
+
 ParsedAnswer parse_answer(std::string_view text, const std::string& name) {
+  // nlohmann::json recurses on nested values (a deep value overflows the stack), so the depth is
+  // checked first, in one pass without allocating.
+  check_json_depth(text, name, kMaxJsonDepth);
   Json j;
   try {
     j = Json::parse(text.begin(), text.end());
+  } catch (const std::bad_alloc&) {
+    throw InputError(name, 0,
+                     "out of memory parsing the JSON (" + std::to_string(text.size()) + " bytes)");
   } catch (const Json::parse_error& e) {
     // nlohmann's message starts with "[json.exception...] parse error at line L, column C: ".
     const std::string msg = e.what();
@@ -271,7 +302,7 @@ ParsedAnswer parse_answer(std::string_view text, const std::string& name) {
 }
 
 ParsedAnswer read_answer(const std::string& path) {
-  return parse_answer(read_file(path), path);
+  return parse_answer(read_file_capped(path, kMaxAnswerFileBytes, "an answer JSON"), path);
 }
 
 }  // namespace taut::io

@@ -8,6 +8,7 @@
 
 #include "taut/errors.hpp"
 #include "taut/inflate.hpp"
+#include "taut/io/input_file.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/io/ros_map.hpp"
 
@@ -57,13 +58,16 @@ int64_t squared_cells_from_metres(double metres, double resolution) {
 }  // namespace
 
 LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
-  const std::string text = read_file(path);
-  const std::string kind = options.kind.empty() ? detect_kind(path, text) : options.kind;
+  // The type and size are checked before anything is read, and a MovingAI map's size against
+  // what its header declares before the rest of it is read.
+  const InputFile file(path);
+  const std::string head = file.read_prefix(kMapHeaderBytes);
+  const std::string kind = options.kind.empty() ? detect_kind(path, head) : options.kind;
   LoadedMap out;
   out.path = path;
   out.kind = kind;
   if (kind == "movingai") {
-    out.grid = parse_movingai_map(text, path);
+    out.grid = parse_movingai_map(read_movingai_text(file, head), path);
     out.inflate_squared_cells = squared_radius_floor(options.inflate);
   } else if (kind == "ros") {
     RosMap ros = read_ros_map(path, {options.unknown});

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <algorithm>
 
 #include "taut/errors.hpp"
 
@@ -15,7 +16,9 @@ namespace {
 // Splits text into lines without their end (LF or CRLF); a final line without newline counts.
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : text_(text) {}
+  explicit LineReader(std::string_view text, size_t pos = 0, int number = 0)
+      : text_(text), pos_(pos), number_(number) {}
+  size_t position() const { return std::min(pos_, text_.size()); }
   bool next(std::string_view& line) {
     if (pos_ >= text_.size()) return false;
     size_t end = text_.find('\n', pos_);
@@ -98,29 +101,22 @@ int dimension(LineReader& lines, std::string_view key, const std::string& name) 
 }  // namespace
 
 std::string read_file(const std::string& path) {
-  // A directory opens as a stream on Linux and reads as an empty file.
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "error while reading file");
-  return std::move(ss).str();
+  return read_file_capped(path, kMaxInputFileBytes, "an input file");
 }
 
-Grid parse_movingai_map(std::string_view text, const std::string& name) {
+MapHeader parse_movingai_header(std::string_view text, const std::string& name) {
   if (text.empty()) throw InputError(name, 0, "empty file: expected a MovingAI map");
   LineReader lines(text);
   const std::string_view type = header_value(lines, "type", name);
   if (type != "octile")
     throw InputError(name, lines.number(),
                      "map type must be 'octile', found '" + printable(type) + "'");
-  const int height = dimension(lines, "height", name);
-  const int width = dimension(lines, "width", name);
-  if (static_cast<long long>(width) * height > kMaxMapCells)
+  MapHeader h;
+  h.height = dimension(lines, "height", name);
+  h.width = dimension(lines, "width", name);
+  if (static_cast<long long>(h.width) * h.height > kMaxMapCells)
     throw InputError(name, lines.number(),
-                     "map of " + std::to_string(width) + "x" + std::to_string(height) +
+                     "map of " + std::to_string(h.width) + "x" + std::to_string(h.height) +
                          " cells is larger than the limit of " + std::to_string(kMaxMapCells));
   std::string_view line;
   if (!lines.next(line))
@@ -128,6 +124,32 @@ Grid parse_movingai_map(std::string_view text, const std::string& name) {
   if (trim(line) != "map")
     throw InputError(name, lines.number(),
                      "expected 'map' after the header, found '" + printable(line) + "'");
+  h.rows_at = lines.position();
+  h.lines = lines.number();
+  return h;
+}
+
+uint64_t movingai_file_cap(const MapHeader& h) {
+  // Every row with a CRLF end, and room for trailing blank lines.
+  return h.rows_at + uint64_t(h.height) * (uint64_t(h.width) + 2) + kMapFileSlackBytes;
+}
+
+std::string read_movingai_text(const InputFile& file, std::string_view head) {
+  const MapHeader h = parse_movingai_header(head, file.path());
+  const uint64_t cap = movingai_file_cap(h);
+  if (file.size() > cap)
+    throw InputError(file.path(), 0,
+                     "file is " + std::to_string(file.size()) + " bytes, more than a " +
+                         std::to_string(h.width) + "x" + std::to_string(h.height) +
+                         " map can hold (at most " + std::to_string(cap) + " bytes)");
+  return file.size() == head.size() ? std::string(head) : file.read_all();
+}
+
+Grid parse_movingai_map(std::string_view text, const std::string& name) {
+  const MapHeader h = parse_movingai_header(text, name);
+  const int height = h.height, width = h.width;
+  LineReader lines(text, h.rows_at, h.lines);
+  std::string_view line;
   // Every row is checked before the grid is allocated, so a false header costs nothing.
   std::vector<std::string_view> rows;
   rows.reserve(std::min(height, 1 << 16));
@@ -165,7 +187,8 @@ Grid parse_movingai_map(std::string_view text, const std::string& name) {
 }
 
 Grid read_movingai_map(const std::string& path) {
-  return parse_movingai_map(read_file(path), path);
+  const InputFile file(path);
+  return parse_movingai_map(read_movingai_text(file, file.read_prefix(kMapHeaderBytes)), path);
 }
 
 std::string format_movingai_map(const Grid& grid) {
@@ -255,7 +278,7 @@ std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::st
 }
 
 std::vector<ScenarioProblem> read_scenario(const std::string& path) {
-  return parse_scenario(read_file(path), path);
+  return parse_scenario(read_file_capped(path, kMaxScenarioFileBytes, "a scenario file"), path);
 }
 
 void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid& grid,

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "taut/errors.hpp"
+#include "taut/io/input_file.hpp"
 #include "taut/io/movingai.hpp"
 
 namespace taut::io {
@@ -222,10 +223,11 @@ Grid grid_from_occupancy(int width, int height, const std::vector<int8_t>& occup
 
 RosMap read_ros_map(const std::string& yaml_path, const RosMapOptions& options) {
   RosMap map;
-  map.meta = parse_ros_map_yaml(read_file(yaml_path), yaml_path);
+  map.meta = parse_ros_map_yaml(read_file_capped(yaml_path, kMaxYamlFileBytes, "a map_server YAML"),
+                                yaml_path);
   std::string data;
   try {
-    data = read_file(map.meta.image_path);
+    data = read_file_capped(map.meta.image_path, kMaxImageFileBytes, "an image");
   } catch (const InputError& e) {
     throw InputError(
         yaml_path, map.meta.image_line,

@@ -77,6 +77,15 @@ struct ParsedAnswer {
   std::vector<Path> paths;
 };
 
+/// Deepest nesting of arrays and objects accepted in any JSON taut parses (an answer needs 5).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// @brief Throws InputError "NAME:LINE: malformed JSON: nested deeper than N levels" when the
+/// brackets of `text` (outside strings) nest deeper than `max_depth`; one pass, no allocation.
+/// Call it before nlohmann::json::parse, whose recursion a deep value would overflow.
+void check_json_depth(std::string_view text, const std::string& name,
+                      int max_depth = kMaxJsonDepth);
+
 /// @brief Parses an answer JSON; `name` is used in messages. Throws InputError on malformed JSON
 /// or a missing or mistyped field, naming it: "answer.json: paths[2].waypoints[0] must be [x, y]".
 ParsedAnswer parse_answer(std::string_view text, const std::string& name);

@@ -6,11 +6,33 @@
 #include <vector>
 
 #include "taut/grid.hpp"
+#include "taut/io/input_file.hpp"
 
 namespace taut::io {
 
 /// Largest number of cells a map file may declare (refused before allocating).
 inline constexpr long long kMaxMapCells = 1LL << 28;
+
+/// A map's header (type, height, width, `map`) must lie within its first this many bytes.
+inline constexpr size_t kMapHeaderBytes = 64 << 10;
+/// Bytes a map file may hold beyond its rows with CRLF ends (trailing blank lines).
+inline constexpr uint64_t kMapFileSlackBytes = 64 << 10;
+
+/// @brief What a MovingAI header says.
+struct MapHeader {
+  int width = 0, height = 0;
+  size_t rows_at = 0;  ///< byte offset of the first row (after the `map` line)
+  int lines = 0;       ///< lines up to and including the `map` line
+};
+/// Parses and checks the header (sizes within the limits). Throws InputError.
+MapHeader parse_movingai_header(std::string_view text, const std::string& name);
+/// Largest file a map with this header can be: the header, every row with a CRLF end, and
+/// kMapFileSlackBytes.
+uint64_t movingai_file_cap(const MapHeader& header);
+/// The whole text of a map file whose first bytes are `head` (at least kMapHeaderBytes of them,
+/// or the whole file): its header is checked and its size against movingai_file_cap before the
+/// rest is read. Throws InputError.
+std::string read_movingai_text(const InputFile& file, std::string_view head);
 
 /// @brief Parses a MovingAI map held in memory; `name` is used in error messages.
 /// Accepts LF or CRLF line ends and a missing final newline; `.`, `G`, `S` are free and
@@ -41,7 +63,8 @@ std::vector<ScenarioProblem> read_scenario(const std::string& path);
 void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid& grid,
                        const std::string& scen_name, const std::string& map_name);
 
-/// Reads a whole file into a string. Throws InputError when it cannot be read.
+/// Reads a whole regular file of at most kMaxInputFileBytes into a string. Throws InputError
+/// when it cannot be read.
 std::string read_file(const std::string& path);
 
 }  // namespace taut::io
