@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(cmake ninja-build g++ clang libgtest-dev libgmock-dev googletest libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libfmt-dev libyaml-cpp-dev libspng-dev libpng-dev
-      pybind11-dev python3-dev python3-pytest python3-numpy libcpp-httplib-dev pkg-config)
+      pybind11-dev python3-dev python3-pytest python3-numpy libcpp-httplib-dev zlib1g-dev pkg-config)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 apt_updated=0
