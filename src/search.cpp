@@ -11,6 +11,7 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace taut {
 
@@ -50,6 +51,11 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr uint32_t kExact = 255;  // PartialPath::level: the simplicity-aware bound is exact
+// The simplicity-aware bound is tried only after this many expansions without a new path (a
+// query whose cheapest continuations are simple pays nothing), and its search takes at least
+// kBoundBudget edges (4x that a try more) before it stops with a raise in hand.
+constexpr uint64_t kWatchAfter = 32;
+constexpr uint64_t kBoundBudget = 256;
 
 // A partial path is a leaf of a prefix tree: its last vertex and a link to its parent.
 struct PartialPath {
@@ -255,37 +261,50 @@ class EdgeValues {
 class BoundScratch {
  public:
   enum Touch : uint8_t { untested = 0, clear = 1, touches = 2 };
+  // Starts a bound over `n` directed edges.
   void reset(size_t n) {
-    if (n > slots_.size()) {
-      slots_.assign(n, Slot{});
+    if (n > size_) {
+      std::free(data_);
+      size_ = 0;
+      data_ = static_cast<Slot*>(std::calloc(n, sizeof(Slot)));
+      if (!data_) throw std::bad_alloc();
+      size_ = n;
       stamp_ = 0;
     }
     if (++stamp_ == 0) {
-      std::fill(slots_.begin(), slots_.end(), Slot{});
+      std::memset(static_cast<void*>(data_), 0, size_ * sizeof(Slot));
       stamp_ = 1;
     }
   }
-  double cost(size_t e) const { return slots_[e].stamp == stamp_ ? slots_[e].cost : kInf; }
-  Touch touch(size_t e) const { return slots_[e].stamp == stamp_ ? slots_[e].touch : untested; }
+  double cost(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].cost : kInf; }
+  uint32_t pred(size_t e) const { return data_[e].pred; }  // valid where cost is
+  Touch touch(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].touch : untested; }
   void set_touch(size_t e, Touch t) {
     fresh(e);
-    slots_[e].touch = t;
+    data_[e].touch = t;
   }
-  void set_cost(size_t e, double c) {
+  void set_cost(size_t e, double c, uint32_t pred) {
     fresh(e);
-    slots_[e].cost = c;
+    data_[e].cost = c;
+    data_[e].pred = pred;
   }
+  BoundScratch() = default;
+  BoundScratch(const BoundScratch&) = delete;
+  BoundScratch& operator=(const BoundScratch&) = delete;
+  ~BoundScratch() { std::free(data_); }
 
  private:
   struct Slot {
-    double cost = kInf;
-    uint32_t stamp = 0;
-    Touch touch = untested;
+    double cost;
+    uint32_t stamp;
+    uint32_t pred;  // the edge before, on the cheapest way found
+    Touch touch;
   };
   void fresh(size_t e) {
-    if (slots_[e].stamp != stamp_) slots_[e] = {kInf, stamp_, untested};
+    if (data_[e].stamp != stamp_) data_[e] = {kInf, stamp_, kNone, untested};
   }
-  std::vector<Slot> slots_;
+  Slot* data_ = nullptr;
+  size_t size_ = 0;
   uint32_t stamp_ = 0;
 };
 
@@ -307,9 +326,18 @@ struct Workspace::Impl {
   struct BoundEntry {
     double f, cost;
     uint32_t edge;  // kGoal: a completion
+    uint32_t from;  // a completion's last edge
     bool operator<(const BoundEntry& o) const { return f > o.f; }
   };
   std::vector<BoundEntry> bound_open;
+  // Witnesses: the continuation an exact bound found, as edges ending with kGoal, in one pool;
+  // per partial path the witness of its bound (or the rest of its parent's) and its length.
+  struct Witness {
+    uint32_t at;    // offset in witness_pool
+    double length;  // of the whole completed path
+  };
+  std::vector<uint32_t> witness_pool;
+  std::unordered_map<uint32_t, Witness> witness_of;
 };
 
 Workspace::Workspace() : impl_(std::make_unique<Impl>()) {}
@@ -357,14 +385,16 @@ class Search {
   // the backward search's choices, touch the path? When it does not, f = g + h is attained by a
   // simple path and the bound below cannot raise it.
   bool continuation_touches(uint32_t id) const;
+  // Does partial path id continue its parent's witness (the first edge of it), with the rest not
+  // touching its last segment and no longer than `key`? Then that rest is its own witness: its
+  // bound is exact at key without a search.
+  bool inherits_witness(uint32_t id, uint64_t key);
   // A lower bound on the length of every simple completion of partial path id (arrived at a node
   // along a settled edge): the shortest taut continuation none of whose segments touches the
   // path (docs/search.md), by an A* over directed edges with the exact h. Stops with the exact
   // value (exact = true) when it reaches the goal, with kInf when nothing is left (no simple
   // completion exists), or after `budget` expansions with the smallest key left.
-  double simple_bound(uint32_t id, uint64_t budget, bool& exact);
-  // Runs the backward search to the end: every h final.
-  bool finish_heuristic();
+  double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
   bool stop_now();
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
   [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
@@ -414,7 +444,8 @@ class Search {
   bool sees_directly_ = false;
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
-  bool heuristic_done_ = false;
+  uint64_t expansions_at_path_ = 0;
+
   uint32_t ticks_ = 0;  // stop_now calls, for the clock check
   const bool constrained_ = !c_.empty();
 };
@@ -599,17 +630,30 @@ bool Search::continuation_touches(uint32_t id) const {
   }
 }
 
-bool Search::finish_heuristic() {
-  if (!heuristic_done_) {
-    while (backward_step()) {
-    }
-    if (stopped_) return false;
-    heuristic_done_ = true;
+bool Search::inherits_witness(uint32_t id, uint64_t key) {
+  const PartialPath& pp = ws_.arena[id];
+  if (pp.parent == kNone) return false;
+  const auto it = ws_.witness_of.find(pp.parent);
+  if (it == ws_.witness_of.end()) return false;
+  const Workspace::Impl::Witness w = it->second;
+  const auto& pool = ws_.witness_pool;
+  if (pool[w.at] != pp.in_edge || RadixHeap::key_of(w.length) > key) return false;
+  // The rest avoids the parent's path; its segments but the first (which shares this path's
+  // last point) must miss this path's last segment too.
+  const Point c = ws_.arena[pp.parent].at(), d = pp.at();
+  Point a = d;
+  for (uint32_t i = w.at + 1;; ++i) {
+    const uint32_t y = pool[i];
+    const Point b = y == kGoal ? t_ : g_.node(g_.target(y)).point();
+    if (i > w.at + 1 && segments_touch(a, b, c, d)) return false;
+    if (y == kGoal) break;
+    a = b;
   }
+  ws_.witness_of[id] = {w.at + 1, w.length};
   return true;
 }
 
-double Search::simple_bound(uint32_t id, uint64_t budget, bool& exact) {
+double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact) {
   exact = false;
   BoundScratch& sc = ws_.bound;
   auto& open = ws_.bound_open;
@@ -619,18 +663,27 @@ double Search::simple_bound(uint32_t id, uint64_t budget, bool& exact) {
   const PartialPath& pp = ws_.arena[id];
   const EdgeId e = pp.in_edge;
   const NodeId v = pp.vertex;
-  auto push = [&](double f, double cost, uint32_t edge) {
-    open.push_back({f, cost, edge});
+  auto push = [&](double f, double cost, uint32_t edge, uint32_t from) {
+    open.push_back({f, cost, edge, from});
     std::push_heap(open.begin(), open.end());
   };
-  sc.set_cost(e, pp.g);
-  push(pp.g + ws_.h.h(e), pp.g, e);
+  sc.set_cost(e, pp.g, kNone);
+  push(pp.g + ws_.h.h(e), pp.g, e, kNone);
   for (uint64_t pops = 0; !open.empty(); ++pops) {
-    if (pops >= budget || ((pops & 63) == 63 && stop_now())) return open.front().f;
+    // Every key left is a lower bound (h is admissible). Stop early only with a raise in hand.
+    if ((pops >= budget && open.front().f > floor) || ((pops & 63) == 63 && stop_now()))
+      return open.front().f;
     std::pop_heap(open.begin(), open.end());
     const Workspace::Impl::BoundEntry top = open.back();
     open.pop_back();
     if (top.edge == kGoal) {
+      // The witness: the edges after e, back from the last one, then the goal.
+      auto& pool = ws_.witness_pool;
+      const size_t at = pool.size();
+      for (uint32_t x = top.from; x != e; x = sc.pred(x)) pool.push_back(x);
+      std::reverse(pool.begin() + ptrdiff_t(at), pool.end());
+      pool.push_back(kGoal);
+      ws_.witness_of[id] = {uint32_t(at), top.f};
       exact = true;
       return top.f;
     }
@@ -645,10 +698,10 @@ double Search::simple_bound(uint32_t id, uint64_t budget, bool& exact) {
         taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
         !touches_path(id, pb, t_, first)) {
       const double cost = top.cost + map_length(pb, t_);
-      push(cost, cost, kGoal);
+      push(cost, cost, kGoal, x);
     }
     for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
-      const double hy = ws_.h.h(y);
+      const double hy = h_of(y, g_.target(y));
       if (hy == kInf) continue;
       const double cost = top.cost + g_.length(y);
       if (cost >= sc.cost(y)) continue;
@@ -659,8 +712,8 @@ double Search::simple_bound(uint32_t id, uint64_t budget, bool& exact) {
         sc.set_touch(y, t);
       }
       if (t == BoundScratch::touches) continue;
-      sc.set_cost(y, cost);
-      push(cost + hy, cost, y);
+      sc.set_cost(y, cost, x);
+      push(cost + hy, cost, y, kNone);
     }
   }
   return kInf;
@@ -784,16 +837,18 @@ void Search::best_first() {
       }
     }
     if (!simple_after(pp.parent, pp.at())) continue;
-    if (pp.in_edge != kNone && pp.level != kExact) {
+    if (pp.in_edge != kNone && pp.level != kExact &&
+        res_.stats.expansions - expansions_at_path_ >= kWatchAfter) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
       // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
       // when no simple completion exists; its subtree is not made until then.
       set_box(top);
-      if (continuation_touches(top)) {
-        if (!finish_heuristic()) return;
+      if (inherits_witness(top, entry.key)) {
+        ws_.arena[top].level = kExact;
+      } else if (continuation_touches(top)) {
         bool exact = false;
         const uint32_t level = pp.level;
-        const double b = simple_bound(top, uint64_t{256} << (2 * std::min<uint32_t>(level, 20)), exact);
+        const double b = simple_bound(top, RadixHeap::value_of(entry.key), kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
         if (stopped_) return;
         if (b == kInf) continue;
         const uint64_t key = RadixHeap::key_of(b);
@@ -806,6 +861,7 @@ void Search::best_first() {
     }
     if (ws_.arena[top].vertex == kGoal) {
       record(top);
+      expansions_at_path_ = res_.stats.expansions;
       if (res_.paths.size() >= want_) {
         res_.status = Status::k_reached;
         return;
@@ -886,6 +942,8 @@ void Search::paper() {
 
 void Search::run() {
   ws_.arena.clear();
+  ws_.witness_pool.clear();
+  ws_.witness_of.clear();
   ws_.heap.clear();
   ws_.secondary.clear();
   if (stopped_) return;  // the budget ran out in connect(); the status says which
