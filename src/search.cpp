@@ -51,10 +51,8 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr uint32_t kExact = 255;  // PartialPath::level: the simplicity-aware bound is exact
-// The simplicity-aware bound is tried only after this many expansions without a new path (a
-// query whose cheapest continuations are simple pays nothing), and its search takes at least
-// kBoundBudget edges (4x that a try more) before it stops with a raise in hand.
-constexpr uint64_t kWatchAfter = 32;
+// The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
+// it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
 
 // A partial path is a leaf of a prefix tree: its last vertex and a link to its parent.
@@ -838,7 +836,7 @@ void Search::best_first() {
     }
     if (!simple_after(pp.parent, pp.at())) continue;
     if (pp.in_edge != kNone && pp.level != kExact &&
-        res_.stats.expansions - expansions_at_path_ >= kWatchAfter) {
+        res_.stats.expansions - expansions_at_path_ >= opt_.simple_bound_after) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
       // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
       // when no simple completion exists; its subtree is not made until then.

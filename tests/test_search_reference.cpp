@@ -91,11 +91,12 @@ std::string compare_prefix(const std::vector<Path>& got, const std::vector<Path>
 }
 
 QueryResult query(const TangentGraph& g, Cell s, Cell t, int k, SearchKind kind,
-                  size_t max_partial_paths = 20'000'000) {
+                  size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 32) {
   QueryOptions o;
   o.k = k;
   o.search = kind;
   o.max_partial_paths = max_partial_paths;
+  o.simple_bound_after = simple_bound_after;
   return find_paths(g, s, t, o);
 }
 
@@ -109,6 +110,7 @@ constexpr size_t kBundledCap = 300'000;
 
 struct Tally {
   size_t cases = 0, skipped = 0, paths = 0;
+  size_t bounds = 0;  // simplicity-aware bounds the best-first searches computed
 };
 
 void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell s, Cell g,
@@ -125,12 +127,21 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
                             " goal " + cell(g) + ", " + std::to_string(n) + " taut paths\n";
 
   const std::set<int> best_ks = {1, 2, n / 2, n - 1, n, n + 3}, paper_ks = {2, n / 2, n + 3};
-  for (SearchKind kind : {SearchKind::best, SearchKind::paper})
-    for (int k : kind == SearchKind::best ? best_ks : paper_ks) {
+  // best with the simplicity-aware bound from the first expansion on and as by default.
+  struct Run {
+    SearchKind kind;
+    uint64_t after;
+  };
+  for (const Run run : {Run{SearchKind::best, 0}, Run{SearchKind::best, 32},
+                        Run{SearchKind::paper, 32}})
+    for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
-      const QueryResult r = query(graph, s, g, k, kind);
+      const SearchKind kind = run.kind;
+      const QueryResult r = query(graph, s, g, k, kind, 20'000'000, run.after);
+      tally.bounds += r.stats.simple_bounds;
       const std::string what = where + "search " + std::string(to_string(kind)) +
-                               " K=" + std::to_string(k) + " status " +
+                               " K=" + std::to_string(k) + " bound after " +
+                               std::to_string(run.after) + " status " +
                                std::string(to_string(r.status)) + "\n";
       const VerifyReport v = verify_answer(grid, s, g, r.paths);
       EXPECT_TRUE(v.ok()) << what << report(v) << "answer:\n" << show(r.paths);
@@ -224,6 +235,79 @@ TEST(SearchReference, RandomMapsMatchTheEnumeration) {
   EXPECT_GT(tally.cases, 150u);
   EXPECT_LT(tally.skipped, tally.cases);
   EXPECT_GT(tally.paths, 5000u);
+}
+
+// Start and goal next to each other (8-neighbours): every class but the straight one loops back,
+// and proving that no further class exists is the common case.
+void check_neighbours(const Grid& grid, int pairs, unsigned seed, Tally& tally) {
+  const TangentGraph graph = TangentGraph::build(grid);
+  const std::vector<Cell> cells = free_cells(grid);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
+  std::uniform_int_distribution<int> dir(0, 7);
+  const int dx[] = {1, 1, 0, -1, -1, -1, 0, 1}, dy[] = {0, 1, 1, 1, 0, -1, -1, -1};
+  for (int i = 0; i < pairs * 4 && !cells.empty(); ++i) {
+    const Cell s = cells[pick(rng)];
+    const int d = dir(rng);
+    const Cell g{s.x + dx[d], s.y + dy[d]};
+    if (!grid.in_bounds(g) || grid.blocked(g)) continue;
+    check_against_enumeration(grid, graph, s, g, tally);
+    if (::testing::Test::HasFailure() || --pairs == 0) return;
+  }
+}
+
+TEST(SearchReference, NeighbouringPairsMatchTheEnumeration) {
+  Tally tally;
+  unsigned seed = 1;
+  for (const auto& rows : kHandMade) {
+    check_neighbours(test::grid_from_rows(rows), 6, seed++, tally);
+    if (HasFailure()) return;
+  }
+  for (unsigned m = 1; m <= 30 * scale(); ++m) {
+    const int w = 9 + int(m % 6), h = 9 + int((m * 5) % 6);
+    check_neighbours(test::random_grid(w, h, 0.06 + 0.02 * double(m % 8), 100 + m), 5, m, tally);
+    if (HasFailure()) return;
+  }
+  EXPECT_GT(tally.cases, 120u);
+  EXPECT_LT(tally.skipped, tally.cases);
+  EXPECT_GT(tally.bounds, 100u);  // the bound was exercised, not only the plain heuristic
+}
+
+// Queries that made the plain heuristic explode (millions of partial paths, no answer within
+// seconds): the answers now come out of a few hundred partial paths. Counts, not times.
+TEST(SearchReference, LoopBacksDoNotExplode) {
+  struct Case {
+    const char* map;
+    Cell s, g;
+    int k;
+    Status status;
+    size_t paths;
+  };
+  const Case cases[] = {
+      {"Berlin_1_256", {248, 136}, {248, 137}, 2, Status::exhausted, 1},
+      {"Berlin_1_256", {209, 94}, {206, 94}, 10, Status::exhausted, 3},
+      {"lak303d", {10, 113}, {11, 112}, 10, Status::k_reached, 10},
+      {"lak303d", {10, 108}, {27, 107}, 10, Status::k_reached, 10},
+  };
+  for (const Case& c : cases) {
+    const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + c.map + ".map");
+    const TangentGraph graph = TangentGraph::build(grid);
+    const QueryResult r = query(graph, c.s, c.g, c.k, SearchKind::best, 50'000);
+    const std::string what = std::string(c.map) + " " + cell(c.s) + " -> " + cell(c.g) +
+                             " K=" + std::to_string(c.k) + ": " +
+                             std::string(to_string(r.status)) + ", " +
+                             std::to_string(r.paths.size()) + " paths, " +
+                             std::to_string(r.stats.peak_partial_paths) + " partial paths";
+    EXPECT_EQ(r.status, c.status) << what;
+    EXPECT_EQ(r.paths.size(), c.paths) << what;
+    const VerifyReport v = verify_answer(grid, c.s, c.g, r.paths);
+    EXPECT_TRUE(v.ok()) << what << "\n" << report(v);
+    // The same answer with the bound tried from the first expansion on.
+    const QueryResult eager = query(graph, c.s, c.g, c.k, SearchKind::best, 50'000, 0);
+    ASSERT_EQ(eager.paths.size(), r.paths.size()) << what;
+    for (size_t i = 0; i < r.paths.size(); ++i)
+      EXPECT_TRUE(tied(eager.paths[i].length, r.paths[i].length)) << what << " rank " << i;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -507,9 +591,8 @@ TEST(SearchReferenceSpecial, UnreachableGoal) {
 }
 
 // room-64-64-8, scenario line 945: only 9 simple taut paths exist (the enumeration finds no
-// more up to length 150, nor the searches ever), but proving that there is no 10th means
-// exhausting a huge number of partial paths that wander off and can never come back. Whatever
-// the budget stops, the nine must be exactly the enumerated ones.
+// more up to length 150), but proving that there is no 10th means exhausting the partial paths
+// that wander off and can never come back simply. The nine must be exactly the enumerated ones.
 TEST(SearchReferenceSpecial, FewClassesOnARoomMap) {
   const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/room-64-64-8.map");
   const TangentGraph graph = TangentGraph::build(grid);
@@ -522,8 +605,14 @@ TEST(SearchReferenceSpecial, FewClassesOnARoomMap) {
     EXPECT_EQ(nine.status, Status::k_reached);
     EXPECT_EQ(compare_prefix(nine.paths, e.paths), "");
     const QueryResult ten = query(graph, s, g, 10, kind, 100'000);
-    EXPECT_TRUE(ten.status == Status::exhausted || ten.status == Status::memory_limit)
-        << to_string(ten.status);
+    // best proves that no 10th class exists (the simplicity-aware bound drops every partial
+    // path that cannot be completed simply); paper may run out of partial paths.
+    if (kind == SearchKind::best) {
+      EXPECT_EQ(ten.status, Status::exhausted) << to_string(ten.status);
+    } else {
+      EXPECT_TRUE(ten.status == Status::exhausted || ten.status == Status::memory_limit)
+          << to_string(ten.status);
+    }
     EXPECT_EQ(compare_prefix(ten.paths, e.paths), "");
     EXPECT_EQ(ten.paths.size(), 9u);
   }

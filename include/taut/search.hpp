@@ -72,6 +72,10 @@ struct QueryOptions {
   double time_limit_ms = 0;                   ///< wall-clock budget of the search; <= 0: none
   size_t max_partial_paths = 20'000'000;      ///< cap on stored partial paths (~60 bytes each)
   const std::atomic<bool>* cancel = nullptr;  ///< raised by another thread to stop the search
+  /// best: the simplicity-aware bound (docs/search.md) is tried on partial paths taken after
+  /// this many expansions without a new path; 0 tries it on every one. A tuning knob: the
+  /// answer is the same for every value.
+  uint64_t simple_bound_after = 32;
   Constraints constraints;
 };
 
