@@ -1090,8 +1090,9 @@ void ViewerServer::Impl::serve_loop() {
       std::vector<Job*> long_ones;
       for (auto& j : running)
         if (!j->cancel && t - j->started > ms(limits.long_search_ms)) long_ones.push_back(j.get());
+      // Only while others wait: with nobody queued, every worker may run a long search.
       const size_t allowed = size_t(std::max(1, limits.threads - reserved));
-      if (long_ones.size() > allowed) {
+      if (!queue.empty() && long_ones.size() > allowed) {
         std::sort(long_ones.begin(), long_ones.end(),
                   [](const Job* a, const Job* b) { return a->started > b->started; });
         for (size_t k = 0; k < long_ones.size() - allowed; ++k) {
@@ -1211,6 +1212,8 @@ HttpResponse ViewerServer::respond(const HttpRequest& request) const {
     return std::move(r.response);
   } catch (const std::bad_alloc&) {
     return error_response(503, "out of memory for this request");
+  } catch (const std::exception&) {
+    return error_response(500, "internal error while answering this request");
   }
 }
 

@@ -31,8 +31,9 @@ struct ServeLimits {
   size_t max_connections = 256;          ///< open connections (the most idle one is closed)
   int request_timeout_ms = 5000;         ///< a whole request must arrive within this
   int idle_timeout_ms = 1000;            ///< a connection without a request is closed after this
-  /// A search running longer than this is a long one; at most threads - reserved_workers long
-  /// searches run at once (the youngest beyond gets 503), so short ones always find a worker.
+  /// A search running longer than this is a long one; while requests wait for a worker, at
+  /// most threads - reserved_workers long searches run (the youngest beyond gets 503), so short
+  /// ones find a worker within this time.
   int long_search_ms = 25;
   int reserved_workers = -1;  ///< -1: threads / 4
   int stop_grace_ms = 500;    ///< stop(): time left to send the cancelled searches' 503s
