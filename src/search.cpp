@@ -328,6 +328,10 @@ struct Workspace::Impl {
     bool operator<(const BoundEntry& o) const { return f > o.f; }
   };
   std::vector<BoundEntry> bound_open;
+  // Its reachability search back from the goal over nodes: a stamp per node and a queue.
+  std::vector<uint32_t> bound_node_seen;
+  uint32_t bound_node_stamp = 0;
+  std::vector<NodeId> bound_back;
   // Witnesses: the continuation an exact bound found, as edges ending with kGoal, in one pool;
   // per partial path the witness of its bound (or the rest of its parent's) and its length.
   struct Witness {
@@ -667,7 +671,64 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   };
   sc.set_cost(e, pp.g, kNone);
   push(pp.g + ws_.h.h(e), pp.g, e, kNone);
+  // Does the segment of directed edge y (from node `from`) touch the path? Cached per edge.
+  auto blocked = [&](EdgeId y, NodeId from, Point a) {
+    BoundScratch::Touch t = sc.touch(y);
+    if (t == BoundScratch::untested) {
+      t = touches_path(id, a, g_.node(g_.target(y)).point(), from == v) ? BoundScratch::touches
+                                                                         : BoundScratch::clear;
+      sc.set_touch(y, t);
+    }
+    return t == BoundScratch::touches;
+  };
+  // Alongside, one step each, a search back from the goal over nodes and segments that miss the
+  // path, ignoring tautness: when it runs out before reaching v, the path and the obstacles
+  // separate v from the goal and no continuation exists (the side of the goal may be far smaller
+  // than the side of v, which the A* would have to exhaust).
+  auto& seen = ws_.bound_node_seen;
+  auto& back = ws_.bound_back;
+  if (seen.size() < g_.node_count()) {
+    seen.assign(g_.node_count(), 0);
+    ws_.bound_node_stamp = 0;
+  }
+  if (++ws_.bound_node_stamp == 0) {
+    std::fill(seen.begin(), seen.end(), 0);
+    ws_.bound_node_stamp = 1;
+  }
+  const uint32_t stamp = ws_.bound_node_stamp;
+  back.clear();
+  size_t seeds = 0, head = 0;
+  bool backward = true;  // false once it reached v
+  auto back_step = [&] {
+    // Returns false when the goal's side is exhausted without meeting v.
+    while (seeds < ws_.goal_nodes.size()) {
+      const NodeId b = ws_.goal_nodes[seeds++];
+      if (seen[b] == stamp || touches_path(id, g_.node(b).point(), t_, b == v)) continue;
+      if (b == v) {
+        backward = false;
+        return true;
+      }
+      seen[b] = stamp;
+      back.push_back(b);
+      return true;
+    }
+    if (head == back.size()) return false;
+    const NodeId a = back[head++];
+    for (EdgeId z = g_.first_edge(a); z < g_.end_edge(a); ++z) {
+      const NodeId c = g_.target(z);
+      if (seen[c] == stamp || blocked(g_.reverse(z), c, g_.node(c).point())) continue;
+      if (c == v) {
+        backward = false;
+        return true;
+      }
+      seen[c] = stamp;
+      back.push_back(c);
+    }
+    return true;
+  };
   for (uint64_t pops = 0; !open.empty(); ++pops) {
+    // The search back starts once the A* has not finished within its first budget.
+    if (backward && pops >= kBoundBudget && !back_step()) return kInf;
     // Every key left is a lower bound (h is admissible). Stop early only with a raise in hand.
     if ((pops >= budget && open.front().f > floor) || ((pops & 63) == 63 && stop_now()))
       return open.front().f;
@@ -702,14 +763,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       const double hy = h_of(y, g_.target(y));
       if (hy == kInf) continue;
       const double cost = top.cost + g_.length(y);
-      if (cost >= sc.cost(y)) continue;
-      BoundScratch::Touch t = sc.touch(y);
-      if (t == BoundScratch::untested) {
-        t = touches_path(id, pb, g_.node(g_.target(y)).point(), first) ? BoundScratch::touches
-                                                                        : BoundScratch::clear;
-        sc.set_touch(y, t);
-      }
-      if (t == BoundScratch::touches) continue;
+      if (cost >= sc.cost(y) || blocked(y, b, pb)) continue;
       sc.set_cost(y, cost, x);
       push(cost + hy, cost, y, kNone);
     }
