@@ -285,7 +285,11 @@ class BoundScratch {
     fresh(e);
     data_[e].cost = c;
     data_[e].pred = pred;
+    data_[e].expanded = false;
   }
+  // Expanded at its current cost (a later, cheaper way opens it again).
+  bool expanded(size_t e) const { return data_[e].stamp == stamp_ && data_[e].expanded; }
+  void set_expanded(size_t e) { data_[e].expanded = true; }
   BoundScratch() = default;
   BoundScratch(const BoundScratch&) = delete;
   BoundScratch& operator=(const BoundScratch&) = delete;
@@ -297,9 +301,10 @@ class BoundScratch {
     uint32_t stamp;
     uint32_t pred;  // the edge before, on the cheapest way found
     Touch touch;
+    bool expanded;
   };
   void fresh(size_t e) {
-    if (data_[e].stamp != stamp_) data_[e] = {kInf, stamp_, kNone, untested};
+    if (data_[e].stamp != stamp_) data_[e] = {kInf, stamp_, kNone, untested, false};
   }
   Slot* data_ = nullptr;
   size_t size_ = 0;
@@ -319,15 +324,10 @@ struct Workspace::Impl {
   std::vector<NodeId> start_nodes, goal_nodes;
   std::vector<Point> chain;  // points of the partial path being expanded, start first
   VisibilityScanner::ScanBuffer scan;
-  // The simplicity-aware bound's search: per-edge costs and its open list (f, cost, edge).
+  // The simplicity-aware bound's search: per-edge costs and its open list (edges; kGoal for
+  // the best completion).
   BoundScratch bound;
-  struct BoundEntry {
-    double f, cost;
-    uint32_t edge;  // kGoal: a completion
-    uint32_t from;  // a completion's last edge
-    bool operator<(const BoundEntry& o) const { return f > o.f; }
-  };
-  std::vector<BoundEntry> bound_open;
+  RadixHeap bound_open{false};
   // Its reachability search back from the goal over nodes: a stamp per node and a queue.
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
@@ -656,21 +656,24 @@ bool Search::inherits_witness(uint32_t id, uint64_t key) {
 }
 
 double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact) {
+  // An A* with h admissible but not consistent (edges the backward search has not settled have
+  // a lower bound only), made monotone by pathmax: a key below the one being expanded is raised
+  // to it, which is still a lower bound of every completion through that edge. So the keys never
+  // decrease (a radix heap serves), the first completion taken is the shortest, and the key
+  // taken is a lower bound of every completion not found yet.
   exact = false;
   BoundScratch& sc = ws_.bound;
-  auto& open = ws_.bound_open;
+  RadixHeap& open = ws_.bound_open;
   sc.reset(g_.edge_count() * 2);
   open.clear();
   ++res_.stats.simple_bounds;
   const PartialPath& pp = ws_.arena[id];
   const EdgeId e = pp.in_edge;
   const NodeId v = pp.vertex;
-  auto push = [&](double f, double cost, uint32_t edge, uint32_t from) {
-    open.push_back({f, cost, edge, from});
-    std::push_heap(open.begin(), open.end());
-  };
+  double goal_cost = kInf;  // the best completion found, and its last edge
+  EdgeId goal_from = kNone;
   sc.set_cost(e, pp.g, kNone);
-  push(pp.g + ws_.h.h(e), pp.g, e, kNone);
+  open.push(RadixHeap::key_of(pp.g + ws_.h.h(e)), e);
   // Does the segment of directed edge y (from node `from`) touch the path? Cached per edge.
   auto blocked = [&](EdgeId y, NodeId from, Point a) {
     BoundScratch::Touch t = sc.touch(y);
@@ -729,25 +732,26 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   for (uint64_t pops = 0; !open.empty(); ++pops) {
     // The search back starts once the A* has not finished within its first budget.
     if (backward && pops >= kBoundBudget && !back_step()) return kInf;
-    // Every key left is a lower bound (h is admissible). Stop early only with a raise in hand.
-    if ((pops >= budget && open.front().f > floor) || ((pops & 63) == 63 && stop_now()))
-      return open.front().f;
-    std::pop_heap(open.begin(), open.end());
-    const Workspace::Impl::BoundEntry top = open.back();
-    open.pop_back();
-    if (top.edge == kGoal) {
+    if ((pops & 63) == 63 && stop_now()) return floor;
+    const RadixHeap::Entry top = open.pop();
+    // Every key left is at least this one. Stop early only with a raise in hand.
+    const double f = RadixHeap::value_of(top.key);
+    if (pops >= budget && f > floor) return f;
+    if (top.id == kGoal) {
       // The witness: the edges after e, back from the last one, then the goal.
       auto& pool = ws_.witness_pool;
       const size_t at = pool.size();
-      for (uint32_t x = top.from; x != e; x = sc.pred(x)) pool.push_back(x);
+      for (uint32_t x = goal_from; x != e; x = sc.pred(x)) pool.push_back(x);
       std::reverse(pool.begin() + ptrdiff_t(at), pool.end());
       pool.push_back(kGoal);
-      ws_.witness_of[id] = {uint32_t(at), top.f};
+      ws_.witness_of[id] = {uint32_t(at), goal_cost};
       exact = true;
-      return top.f;
+      return goal_cost;
     }
-    const EdgeId x = top.edge;
-    if (top.cost > sc.cost(x)) continue;  // a better way to x was found since
+    const EdgeId x = top.id;
+    if (sc.expanded(x)) continue;  // taken already at this cost
+    sc.set_expanded(x);
+    const double cost_x = sc.cost(x);
     ++res_.stats.simple_bound_steps;
     const NodeId b = g_.target(x);
     const Point pb = g_.node(b).point();
@@ -756,16 +760,20 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     if (ws_.sees_goal[b] &&
         taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
         !touches_path(id, pb, t_, first)) {
-      const double cost = top.cost + map_length(pb, t_);
-      push(cost, cost, kGoal, x);
+      const double cost = cost_x + map_length(pb, t_);
+      if (cost < goal_cost) {
+        goal_cost = cost;
+        goal_from = x;
+        open.push(RadixHeap::key_of(cost), kGoal);
+      }
     }
     for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
       const double hy = h_of(y, g_.target(y));
       if (hy == kInf) continue;
-      const double cost = top.cost + g_.length(y);
+      const double cost = cost_x + g_.length(y);
       if (cost >= sc.cost(y) || blocked(y, b, pb)) continue;
       sc.set_cost(y, cost, x);
-      push(cost + hy, cost, y, kNone);
+      open.push(RadixHeap::key_of(cost + hy), y);
     }
   }
   return kInf;
