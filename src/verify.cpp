@@ -42,6 +42,75 @@ bool close(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max({1.0, a, b});
 }
 
+// Each segment is filed under every bucket (a square of
+// `side` doubled units, half-open) that holds one of its points, so two segments that share a
+// point share that point's bucket; only segments of one bucket are compared.
+}  // namespace
+
+std::vector<std::pair<size_t, size_t>> touching_segment_pairs(const std::vector<Point>& p,
+                                                              size_t limit) {
+  if (p.size() < 2 || limit == 0) return {};
+  const size_t m = p.size() - 1;
+  std::vector<std::pair<size_t, size_t>> found;
+  auto keep = [&](size_t i, size_t j) {  // the `limit` smallest, sorted
+    const std::pair<size_t, size_t> pair{i, j};
+    if (found.size() == limit && !(pair < found.back())) return;
+    const auto at = std::lower_bound(found.begin(), found.end(), pair);
+    if (at != found.end() && *at == pair) return;  // met in another bucket already
+    found.insert(at, pair);
+    if (found.size() > limit) found.pop_back();
+  };
+  if (m < 64) {
+    for (size_t i = 0; i + 1 < p.size(); ++i)
+      for (size_t j = i + 2; j + 1 < p.size(); ++j)
+        if (segments_touch(p[i], p[i + 1], p[j], p[j + 1])) keep(i, j);
+    return found;
+  }
+  int64_t x_lo = p[0].x, x_hi = p[0].x, y_lo = p[0].y, y_hi = p[0].y;
+  for (const Point& q : p) {
+    x_lo = std::min(x_lo, q.x), x_hi = std::max(x_hi, q.x);
+    y_lo = std::min(y_lo, q.y), y_hi = std::max(y_hi, q.y);
+  }
+  // About one bucket per segment.
+  const double area = double(x_hi - x_lo + 1) * double(y_hi - y_lo + 1);
+  const int64_t side = std::max<int64_t>(1, int64_t(std::ceil(std::sqrt(area / double(m)))));
+  const int64_t cols = (x_hi - x_lo) / side + 1, rows = (y_hi - y_lo) / side + 1;
+  // Calls f(bucket) for every bucket holding a point of segment k (some more, never fewer).
+  auto for_buckets = [&](size_t k, auto&& f) {
+    Point a = p[k] - Point{x_lo, y_lo}, b = p[k + 1] - Point{x_lo, y_lo};
+    if (b.x < a.x) std::swap(a, b);
+    const int64_t dx = b.x - a.x, dy = b.y - a.y;
+    for (int64_t c = a.x / side; c <= b.x / side; ++c) {
+      int64_t r0, r1;
+      if (dx == 0) {
+        r0 = std::min(a.y, b.y) / side, r1 = std::max(a.y, b.y) / side;
+      } else {
+        // y over the part of the segment in this column (x in [x0, x1]), exactly: y(x) =
+        // (a.y dx + dy (x - a.x)) / dx; the closed upper end only adds buckets.
+        const int64_t x0 = std::max(a.x, c * side), x1 = std::min(b.x, (c + 1) * side);
+        const int64_t n0 = a.y * dx + dy * (x0 - a.x), n1 = a.y * dx + dy * (x1 - a.x);
+        r0 = floor_div(std::min(n0, n1), dx * side), r1 = floor_div(std::max(n0, n1), dx * side);
+      }
+      r0 = std::max<int64_t>(r0, 0), r1 = std::min(r1, rows - 1);
+      for (int64_t r = r0; r <= r1; ++r) f(size_t(r * cols + c));
+    }
+  };
+  std::vector<uint32_t> start(size_t(cols * rows) + 1, 0);
+  for (size_t k = 0; k < m; ++k) for_buckets(k, [&](size_t b) { ++start[b + 1]; });
+  for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  std::vector<uint32_t> filed(start.back()), fill(start.begin(), start.end() - 1);
+  for (size_t k = 0; k < m; ++k) for_buckets(k, [&](size_t b) { filed[fill[b]++] = uint32_t(k); });
+  for (size_t b = 0; b + 1 < start.size(); ++b)
+    for (uint32_t x = start[b]; x < start[b + 1]; ++x)
+      for (uint32_t y = x + 1; y < start[b + 1]; ++y) {
+        const size_t i = filed[x], j = filed[y];  // i < j: filed in order of k
+        if (j >= i + 2 && segments_touch(p[i], p[i + 1], p[j], p[j + 1])) keep(i, j);
+      }
+  return found;
+}
+
+namespace {
+
 // Thrown by Checker::fail when a path has had its share of problems; ends that path's check.
 struct PathGivesUp {};
 
@@ -137,11 +206,9 @@ struct Checker {
         fail("point " + std::to_string(sorted[k].second) + " " + pt(sorted[k].first) +
              " repeats point " + std::to_string(sorted[k - 1].second));
 
-    for (size_t i = 0; i + 1 < p.size(); ++i)
-      for (size_t j = i + 2; j + 1 < p.size(); ++j)
-        if (segments_touch(p[i], p[i + 1], p[j], p[j + 1]))
-          fail("segments " + std::to_string(i) + " " + pt(p[i]) + "-" + pt(p[i + 1]) + " and " +
-               std::to_string(j) + " " + pt(p[j]) + "-" + pt(p[j + 1]) + " touch");
+    for (const auto& [i, j] : touching_segment_pairs(p, kMaxProblemsPerPath))
+      fail("segments " + std::to_string(i) + " " + pt(p[i]) + "-" + pt(p[i + 1]) + " and " +
+           std::to_string(j) + " " + pt(p[j]) + "-" + pt(p[j + 1]) + " touch");
     return ends_ok;
   }
 };

@@ -1,6 +1,9 @@
 // test_verify.cpp: the answer verifier accepts valid answers and names each kind of defect.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <random>
+
 #include "enumerate.hpp"
 #include "reference.hpp"
 #include "taut/verify.hpp"
@@ -215,6 +218,63 @@ TEST(Verify, ReportOfABrokenAnswerIsBounded) {
       verify_answer(small_map(), kS, kG, std::vector<Path>(100, make_path(zigzag)));
   EXPECT_LE(many.problems.size(), kMaxProblems + kMaxProblemsPerPath + 2);
   EXPECT_EQ(many.problems.back(), "further paths (10 to 99) are not checked");
+}
+
+// The bucketed touch test finds exactly the pairs of the all-pairs test, in order, on random
+// polylines dense enough for many touches (collinear overlaps, shared points, crossings).
+TEST(Verify, TouchingPairsEqualTheAllPairsTest) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int side = 2 + int(rng() % 60), n = 65 + int(rng() % 200);
+    std::vector<Point> p;
+    for (int i = 0; i < n; ++i) p.push_back({int64_t(rng() % side), int64_t(rng() % side)});
+    std::vector<std::pair<size_t, size_t>> all_pairs;
+    for (size_t i = 0; i + 1 < p.size(); ++i)
+      for (size_t j = i + 2; j + 1 < p.size(); ++j)
+        if (segments_touch(p[i], p[i + 1], p[j], p[j + 1])) all_pairs.push_back({i, j});
+    ASSERT_EQ(touching_segment_pairs(p, SIZE_MAX), all_pairs) << "trial " << trial;
+    all_pairs.resize(std::min<size_t>(all_pairs.size(), 20));
+    ASSERT_EQ(touching_segment_pairs(p, 20), all_pairs) << "trial " << trial;
+  }
+  // Long sparse segments with a single touch far from the others.
+  std::vector<Point> p = {{0, 0}};
+  for (int64_t i = 1; i <= 200; ++i) p.push_back({i * 100, (i % 2) * 4000});
+  p.push_back({150, 2000});  // meets segment 0..1 at (100, 4000)? no: ends inside segment 1
+  std::vector<std::pair<size_t, size_t>> all_pairs;
+  for (size_t i = 0; i + 1 < p.size(); ++i)
+    for (size_t j = i + 2; j + 1 < p.size(); ++j)
+      if (segments_touch(p[i], p[i + 1], p[j], p[j + 1])) all_pairs.push_back({i, j});
+  EXPECT_EQ(touching_segment_pairs(p, SIZE_MAX), all_pairs);
+}
+
+// A serpentine maze: n walls one cell thick, their gaps alternately at the right and the left
+// end; the shortest path wraps around every wall's end, two bends each. Checking it used to take
+// quadratic time in its segments (28 s for 100,000 bends).
+TEST(Verify, LongMazePathIsCheckedFast) {
+  const int w = 8, n = 16000, h = 2 * n + 1;
+  std::vector<std::string> rows(size_t(h), std::string(size_t(w), '.'));
+  for (int k = 0; k < n; ++k) {
+    std::string& row = rows[size_t(2 * k + 1)];
+    for (int x = 0; x < w; ++x) row[size_t(x)] = (k % 2 == 0 ? x < w - 1 : x > 0) ? '@' : '.';
+  }
+  const Grid grid = test::grid_from_rows(rows);
+  std::vector<Point> pts = {centre_point({0, 0})};
+  for (int k = 0; k < n; ++k) {
+    const int x = k % 2 == 0 ? w - 1 : 1;  // the wall's free end, as a vertex column
+    pts.push_back(vertex_point(x, 2 * k + 1));
+    pts.push_back(vertex_point(x, 2 * k + 2));
+  }
+  const Cell goal{n % 2 == 0 ? w - 1 : 0, h - 1};
+  pts.push_back(centre_point(goal));
+  const auto t0 = std::chrono::steady_clock::now();
+  const VerifyReport r = verify_answer(grid, {0, 0}, goal, {make_path(pts)});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(r.ok()) << all(r);
+  EXPECT_LT(s, 5.0);  // about 0.01 s in a Release build; generous for the sanitizers
+  // One more bend that touches an earlier segment is found.
+  std::vector<Point> bad = pts;
+  bad.insert(bad.end() - 1, pts[5]);
+  EXPECT_FALSE(verify_answer(grid, {0, 0}, goal, {make_path(bad)}).ok());
 }
 
 }  // namespace

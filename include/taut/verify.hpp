@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -37,5 +38,14 @@ struct VerifyReport {
 /// kMaxProblems are listed (a line says so each time), so a broken answer gets a report of
 /// bounded size.
 VerifyReport verify_answer(const Grid& grid, Cell start, Cell goal, const std::vector<Path>& paths);
+
+/// @brief The first `limit` pairs (i, j), j >= i + 2, of non-adjacent segments p[i]p[i+1] and
+/// p[j]p[j+1] of a polyline that touch (segments_touch), in lexicographic order: what the
+/// all-pairs test finds, exactly. Segments are filed in a uniform grid of buckets (about one per
+/// segment) and only segments sharing a bucket are compared, so a path whose segments spread over
+/// the map is checked in about linear time (a 100,000-bend maze path in milliseconds, see
+/// docs/errors.md); many segments crowding one bucket are compared pairwise.
+std::vector<std::pair<size_t, size_t>> touching_segment_pairs(const std::vector<Point>& p,
+                                                              size_t limit);
 
 }  // namespace taut
