@@ -237,5 +237,19 @@ TEST(Svg, MergedRunsPathsMarkersAndLegend) {
     for (size_t b = a + 1; b < 12; ++b) EXPECT_NE(io::path_colour(a), io::path_colour(b));
 }
 
+TEST(AnswerIo, NestingDepthIsLimitedBeforeParsing) {
+  const auto nested = [](int depth) { return std::string(size_t(depth), '[') + std::string(size_t(depth), ']'); };
+  EXPECT_NO_THROW(io::check_json_depth(nested(io::kMaxJsonDepth), "a.json"));
+  EXPECT_THROW(io::check_json_depth(nested(io::kMaxJsonDepth + 1), "a.json"), InputError);
+  // Brackets in strings (escaped quotes included) do not count.
+  EXPECT_NO_THROW(io::check_json_depth("[\"" + nested(100) + "\\\"[[[\"]", "a.json"));
+  try {
+    io::parse_answer("{\"map\": {},\n \"x\": " + nested(100000) + ", \"k\": 1}", "a.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "a.json:2: malformed JSON: nested deeper than 64 levels");
+  }
+}
+
 }  // namespace
 }  // namespace taut

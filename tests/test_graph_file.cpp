@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -282,6 +283,63 @@ TEST(GraphFile, SaveAndLoadFiles) {
   EXPECT_THROW(io::load_graph(path, g), InputError);                // missing
   EXPECT_THROW(io::load_graph(testing::TempDir(), g), InputError);  // a directory
   EXPECT_THROW(io::save_graph(built, testing::TempDir() + "no/such/dir/x.tgraph"), InputError);
+}
+
+std::string contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Only a missing file or a graph file is ever replaced; the temporary is unique and removed.
+TEST(GraphFile, SaveNeverWritesOverWhatIsNotAGraphFile) {
+  const Grid g = small_map();
+  const TangentGraph built = TangentGraph::build(g, {1});
+  const std::string dir = testing::TempDir() + "taut_save_refusals/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string map = dir + "m.map", cache = dir + "c.tgraph";
+  { std::ofstream(map) << io::format_movingai_map(g); }
+  const std::string text = contents(map);
+  try {
+    io::save_graph(built, map);
+    FAIL() << "a map was overwritten";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problem(), "not a taut graph file (wrong magic bytes): refusing to overwrite it");
+  }
+  EXPECT_EQ(contents(map), text);
+  EXPECT_THROW(io::save_graph(built, "/dev/null"), InputError);
+  EXPECT_THROW(io::save_graph(built, dir), InputError);  // a directory
+  { std::ofstream(cache) << ""; }                        // empty: nothing to lose
+  io::save_graph(built, cache);
+  { std::ofstream(cache, std::ios::binary | std::ios::app) << "x"; }  // a damaged graph file
+  io::save_graph(built, cache);
+  EXPECT_EQ(contents(cache), io::encode_graph(built));
+  std::filesystem::create_symlink("c.tgraph", dir + "link.tgraph");
+  io::save_graph(built, dir + "link.tgraph");  // through the link, which stays
+  EXPECT_TRUE(std::filesystem::is_symlink(dir + "link.tgraph"));
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += bool(&entry);
+  EXPECT_EQ(files, 3u);  // m.map, c.tgraph, link.tgraph: no temporary left behind
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GraphFile, LoadRefusesSpecialFiles) {
+  EXPECT_THROW(io::load_graph("/dev/zero", small_map()), InputError);
+}
+
+TEST(GraphFile, CompareGraphsNamesTheFirstDifference) {
+  const TangentGraph a = TangentGraph::build(small_map(), {1});
+  EXPECT_EQ(io::compare_graphs(a, a), "");
+  std::string bytes = io::encode_graph(a);
+  // An emptied successor range, resealed: every check on loading passes, --verify does not.
+  const size_t n = a.node_count(), d = a.targets().size();
+  const size_t at = 52 + 16 * n + 4 * d;
+  std::memcpy(bytes.data() + at + 4, bytes.data() + at, 4);
+  const uint64_t sum = io::fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8));
+  for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = char(sum >> (8 * i));
+  const TangentGraph b = io::decode_graph(bytes, small_map(), "x");
+  EXPECT_NE(io::compare_graphs(b, a).find("the taut successors of directed edge 0 are"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -212,5 +212,38 @@ TEST(TangentGraph, FromPartsRejectsAnEdgeWithoutItsReverse) {
   }
 }
 
+// A map of diagonal pinch pairs every 4 cells: few corners, and almost every pair of them an edge.
+Grid pinch_map(int w) {
+  std::vector<std::string> rows(size_t(w), std::string(size_t(w), '.'));
+  for (int y = 0; y + 1 < w; y += 4)
+    for (int x = 0; x + 1 < w; x += 4) rows[size_t(y)][size_t(x)] = rows[size_t(y + 1)][size_t(x + 1)] = '@';
+  return test::grid_from_rows(rows);
+}
+
+TEST(TangentGraph, MemoryBudgetIsEnforcedBeforeTheEdgesAreAllocated) {
+  const Grid big = pinch_map(128);  // 6017 nodes, 572293 edges, 31 MB
+  try {
+    (void)TangentGraph::build(big, {2, 4u << 20});
+    FAIL() << "a graph of about 31 MB passed a budget of 4 MB";
+  } catch (const GraphTooLarge& e) {
+    EXPECT_FALSE(e.lower_bound);  // the sampled estimate
+    EXPECT_EQ(e.nodes, 6017u);
+    EXPECT_NEAR(double(e.directed_edges), 2 * 572293.0, 0.05 * 2 * 572293);
+  }
+  const Grid small = pinch_map(64);  // 1473 nodes (too few to sample): the scan stops
+  try {
+    (void)TangentGraph::build(small, {1, 1u << 20});
+    FAIL();
+  } catch (const GraphTooLarge& e) {
+    EXPECT_TRUE(e.lower_bound);
+    EXPECT_GT(e.bytes(), uint64_t{1} << 20);
+  }
+  // Within the budget the graph is the same as without one.
+  const TangentGraph free = TangentGraph::build(small, {1});
+  const TangentGraph capped = TangentGraph::build(small, {2, graph_bytes(1473, 2 * 68037)});
+  EXPECT_TRUE(std::ranges::equal(free.targets(), capped.targets()));
+  EXPECT_TRUE(std::ranges::equal(free.successor_ranges(), capped.successor_ranges()));
+}
+
 }  // namespace
 }  // namespace taut
