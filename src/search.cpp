@@ -50,7 +50,9 @@ namespace {
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr uint32_t kExact = 255;  // PartialPath::level: the simplicity-aware bound is exact
+// PartialPath::level beyond the budget levels: the simplicity-aware bound is exact; the path has
+// no simple completion; it was checked for that after its expansion and has one.
+constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
@@ -62,7 +64,7 @@ struct PartialPath {
   uint32_t in_edge;  // directed edge into vertex, or kNone when it comes from the start
   uint32_t depth : 24;  // segments so far
   // How far the simplicity-aware bound of this path has been computed (simple_bound): 0 never,
-  // kExact its exact value, else the budget level of the last try.
+  // kExact, kDead or kChecked, else the budget level of the last try.
   uint32_t level : 8;
   double g;  // length so far, map units
   // The vertex's point (kept here so a chain walk touches only the arena) and, once the path is
@@ -328,6 +330,12 @@ struct Workspace::Impl {
   // the best completion).
   BoundScratch bound;
   RadixHeap bound_open{false};
+  // The bounded path's segments with their boxes, start first (tested against every new segment).
+  struct Segment {
+    int64_t x0, y0, x1, y1;
+    Point c, d;
+  };
+  std::vector<Segment> bound_path;
   // Its reachability search back from the goal over nodes: a stamp per node and a queue.
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
@@ -672,18 +680,58 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   const NodeId v = pp.vertex;
   double goal_cost = kInf;  // the best completion found, and its last edge
   EdgeId goal_from = kNone;
-  sc.set_cost(e, pp.g, kNone);
-  open.push(RadixHeap::key_of(pp.g + ws_.h.h(e)), e);
+  auto& segs = ws_.bound_path;
+  load_chain(id);
+  segs.clear();
+  int64_t bx0 = s_.x, by0 = s_.y, bx1 = s_.x, by1 = s_.y;  // the box of the whole path
+  for (size_t i = 1; i < ws_.chain.size(); ++i) {
+    const Point c = ws_.chain[i - 1], d = ws_.chain[i];
+    segs.push_back({std::min(c.x, d.x), std::min(c.y, d.y), std::max(c.x, d.x),
+                    std::max(c.y, d.y), c, d});
+    bx0 = std::min(bx0, d.x), by0 = std::min(by0, d.y);
+    bx1 = std::max(bx1, d.x), by1 = std::max(by1, d.y);
+  }
+  // Does segment ab touch the path, its last segment excepted when ab starts at v?
+  auto touches = [&](Point a, Point b, bool from_v) {
+    const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+    const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+    if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) return false;
+    const size_t n = segs.size() - size_t{from_v};
+    for (size_t i = 0; i < n; ++i) {
+      const Workspace::Impl::Segment& q = segs[i];
+      if (q.x1 < x0 || q.x0 > x1 || q.y1 < y0 || q.y0 > y1) continue;
+      if (segments_touch(a, b, q.c, q.d)) return true;
+    }
+    return false;
+  };
   // Does the segment of directed edge y (from node `from`) touch the path? Cached per edge.
   auto blocked = [&](EdgeId y, NodeId from, Point a) {
     BoundScratch::Touch t = sc.touch(y);
     if (t == BoundScratch::untested) {
-      t = touches_path(id, a, g_.node(g_.target(y)).point(), from == v) ? BoundScratch::touches
-                                                                         : BoundScratch::clear;
+      t = touches(a, g_.node(g_.target(y)).point(), from == v) ? BoundScratch::touches
+                                                                : BoundScratch::clear;
       sc.set_touch(y, t);
     }
     return t == BoundScratch::touches;
   };
+  const Point pv = pp.at();
+  if (e != kNone) {
+    sc.set_cost(e, pp.g, kNone);
+    open.push(RadixHeap::key_of(pp.g + ws_.h.h(e)), e);
+  } else {
+    // A first segment: the continuations start with the start's taut range at v.
+    if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
+      goal_cost = pp.g + map_length(pv, t_);
+      open.push(RadixHeap::key_of(goal_cost), kGoal);
+    }
+    const auto [first, end] = g_.taut_range(s_, v);
+    for (EdgeId y = first; y < end; ++y) {
+      const double hy = h_of(y, g_.target(y));
+      if (hy == kInf || blocked(y, v, pv)) continue;
+      sc.set_cost(y, pp.g + g_.length(y), kNone);
+      open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), y);
+    }
+  }
   // Alongside, one step each, a search back from the goal over nodes and segments that miss the
   // path, ignoring tautness: when it runs out before reaching v, the path and the obstacles
   // separate v from the goal and no continuation exists (the side of the goal may be far smaller
@@ -706,7 +754,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     // Returns false when the goal's side is exhausted without meeting v.
     while (seeds < ws_.goal_nodes.size()) {
       const NodeId b = ws_.goal_nodes[seeds++];
-      if (seen[b] == stamp || touches_path(id, g_.node(b).point(), t_, b == v)) continue;
+      if (seen[b] == stamp || touches(g_.node(b).point(), t_, b == v)) continue;
       if (b == v) {
         backward = false;
         return true;
@@ -741,7 +789,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       // The witness: the edges after e, back from the last one, then the goal.
       auto& pool = ws_.witness_pool;
       const size_t at = pool.size();
-      for (uint32_t x = goal_from; x != e; x = sc.pred(x)) pool.push_back(x);
+      for (uint32_t x = goal_from; x != kNone && x != e; x = sc.pred(x)) pool.push_back(x);
       std::reverse(pool.begin() + ptrdiff_t(at), pool.end());
       pool.push_back(kGoal);
       ws_.witness_of[id] = {uint32_t(at), goal_cost};
@@ -759,7 +807,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     const bool first = b == v;
     if (ws_.sees_goal[b] &&
         taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
-        !touches_path(id, pb, t_, first)) {
+        !touches(pb, t_, first)) {
       const double cost = cost_x + map_length(pb, t_);
       if (cost < goal_cost) {
         goal_cost = cost;
@@ -897,6 +945,10 @@ void Search::best_first() {
       }
     }
     if (!simple_after(pp.parent, pp.at())) continue;
+    if (pp.parent != kNone && ws_.arena[pp.parent].level == kDead) {
+      ws_.arena[top].level = kDead;  // so are its children still queued
+      continue;
+    }
     if (pp.in_edge != kNone && pp.level != kExact &&
         res_.stats.expansions - expansions_at_path_ >= opt_.simple_bound_after) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
@@ -908,12 +960,27 @@ void Search::best_first() {
       } else if (continuation_touches(top)) {
         bool exact = false;
         const uint32_t level = pp.level;
+        const uint64_t steps_before = res_.stats.simple_bound_steps;
         const double b = simple_bound(top, RadixHeap::value_of(entry.key), kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
         if (stopped_) return;
-        if (b == kInf) continue;
+        if (b == kInf) {
+          // Its siblings may all be dead for the same reason: check the ancestors that were
+          // expanded without a bound, each once, with a budget of twice what this proof took,
+          // and mark the dead ones.
+          const uint64_t budget = 2 * (res_.stats.simple_bound_steps - steps_before) + kBoundBudget;
+          for (uint32_t up = pp.parent; up != kNone && ws_.arena[up].level == 0;
+               up = ws_.arena[up].parent) {
+            bool up_exact = false;
+            const bool dead = simple_bound(up, -1, budget, up_exact) == kInf;
+            if (stopped_) return;
+            ws_.arena[up].level = dead ? kDead : kChecked;
+            if (!dead) break;
+          }
+          continue;
+        }
         const uint64_t key = RadixHeap::key_of(b);
         if (key > entry.key) {
-          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kExact - 1);
+          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kChecked - 1);
           open.push(key, top);
           continue;
         }
