@@ -476,8 +476,8 @@ QueryOptions query_options(const PathsCommand& c) {
   q.k = c.k;
   q.unlimited_k = all_within_bound(c);
   q.search = parse_search_kind(c.search);
-  q.time_limit_ms = c.time_limit_ms;
-  q.max_partial_paths = size_t(c.max_partial);
+  q.budget.time_limit_ms = c.time_limit_ms;
+  q.budget.max_partial_paths = size_t(c.max_partial);
   q.constraints.max_turn_deg = c.max_turn;
   q.constraints.max_length_ratio = c.max_length_ratio;
   for (const std::string& a : c.avoid) q.constraints.avoid.push_back(parse_rect(a));

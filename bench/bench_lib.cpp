@@ -130,12 +130,12 @@ QueryResult MapContext::run(const std::string& method, const Query& q, int k, do
     QueryOptions o;
     o.k = k;
     o.search = method == "best" ? SearchKind::best : SearchKind::paper;
-    o.time_limit_ms = time_limit_ms;
+    o.budget.time_limit_ms = time_limit_ms;
     return find_paths(graph(), q.start, q.goal, o, workspace_);
   }
   baselines::BaselineOptions o;
   o.k = k;
-  o.time_limit_ms = time_limit_ms;
+  o.budget.time_limit_ms = time_limit_ms;
   o.seed = seed;
   if (method == "hastar") return hastar().find_paths(q.start, q.goal, o);
   if (method == "htheta")

@@ -217,7 +217,7 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
       for (const Problem& p : problems) {
         taut::QueryOptions opt;
         opt.k = k;
-        opt.time_limit_ms = limit_ms;
+        opt.budget.time_limit_ms = limit_ms;
         const auto t0 = std::chrono::steady_clock::now();
         const taut::QueryResult r = taut::find_paths(g, p.start, p.goal, opt, ws);
         const double ms =

@@ -56,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   QueryOptions o;
   o.k = k;
   o.search = (flags & 2) ? SearchKind::paper : SearchKind::best;
-  o.max_partial_paths = 200'000;
+  o.budget.max_partial_paths = 200'000;
   const QueryResult r = find_paths(fast, s, g, o);
   const VerifyReport v = verify_answer(grid, s, g, r.paths);
   if (!v.ok()) fuzz::fail("answer fails verify_answer: " + v.problems.front());

@@ -34,8 +34,8 @@ void try_load(const std::string& bytes, const Grid& grid) {
       if (!grid.blocked(x, y)) free.push_back({x, y});
   QueryOptions o;
   o.k = 5;
-  o.max_partial_paths = 5000;
-  o.time_limit_ms = 200;
+  o.budget.max_partial_paths = 5000;
+  o.budget.time_limit_ms = 200;
   Workspace ws;
   for (size_t i = 0; i + 1 < free.size() && i < 6; i += 2)
     for (SearchKind kind : {SearchKind::best, SearchKind::paper}) {

@@ -137,7 +137,7 @@ PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal,
   QueryOptions q;
   q.k = k;
   q.search = parse_search_kind(search);
-  q.time_limit_ms = time_limit_ms;
+  q.budget.time_limit_ms = time_limit_ms;
   QueryResult r;
   {
     py::gil_scoped_release release;
@@ -311,7 +311,7 @@ PYBIND11_MODULE(taut, m) {
           "save", [](const PyGraph& g, const std::string& path) { io::save_graph(*g.graph, path); },
           py::arg("path"), "Writes the graph file (load it with taut.load_graph)")
       .def("find_paths", &find, py::arg("start"), py::arg("goal"), py::arg("k") = 10,
-           py::arg("search") = "best", py::arg("time_limit_ms") = 0.0,
+           py::arg("search") = "best", py::arg("time_limit_ms") = taut::Budget::kDefaultTimeLimitMs,
            "Up to k paths from the centre of cell start=(x, y) to that of goal, each in its own\n"
            "homotopy class. search='best': the k shortest classes in order; 'paper': the\n"
            "paper's search. The GIL is released while searching.")

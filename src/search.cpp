@@ -53,6 +53,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // PartialPath::level beyond the budget levels: the simplicity-aware bound is exact; the path has
 // no simple completion; it was checked for that after its expansion and has one.
 constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253;
+// Partial paths up to this depth keep the box of all their points (one box test ends a walk);
+// deeper ones the box of a Fenwick block, so a walk down a long path skips far parts.
+constexpr uint32_t kFlatDepth = 64;
+// continuation_touches follows at most this many segments.
+constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
@@ -68,10 +73,15 @@ struct PartialPath {
   uint32_t level : 8;
   double g;  // length so far, map units
   // The vertex's point (kept here so a chain walk touches only the arena) and, once the path is
-  // expanded, the bounding box of its points from the start to here (set_box); doubled
-  // coordinates fit 32 bits (kMaxSide).
+  // expanded, the bounding box of a block of its points (set_box); doubled coordinates fit 32
+  // bits (kMaxSide).
   int32_t x, y;
   int32_t x0, y0, x1, y1;
+  // The block of the box: the path's points from depth `depth & (depth - 1)` (a Fenwick
+  // decomposition of the path; from the start up to depth kFlatDepth) to here; jump is the
+  // partial path at that depth (kNone: the start), so a walk down the path skips a block whose
+  // box misses a segment.
+  uint32_t jump;
   Point at() const { return {x, y}; }
 };
 
@@ -126,6 +136,7 @@ class RadixHeap {
     used_ = 0;
   }
   bool empty() const { return size_ == 0; }
+  size_t size() const { return size_; }
   uint64_t last() const { return last_; }  ///< key of the last entry popped (0 before any)
   // A key below the last popped one (an f a rounding error below its parent's) is raised to it.
   void push(uint64_t key, uint32_t id) {
@@ -236,6 +247,7 @@ class EdgeValues {
     }
   }
   double h(size_t e) const { return data_[e].seen == stamp_ ? data_[e].h : kInf; }
+  size_t bytes() const { return size_ * sizeof(Entry); }
   bool settled(size_t e) const { return data_[e].done == stamp_; }
   uint32_t via(size_t e) const { return data_[e].via; }
   void set(size_t e, double h, uint32_t via) {
@@ -277,6 +289,7 @@ class BoundScratch {
     }
   }
   double cost(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].cost : kInf; }
+  size_t bytes() const { return size_ * sizeof(Slot); }
   uint32_t pred(size_t e) const { return data_[e].pred; }  // valid where cost is
   Touch touch(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].touch : untested; }
   void set_touch(size_t e, Touch t) {
@@ -405,7 +418,19 @@ class Search {
   // value (exact = true) when it reaches the goal, with kInf when nothing is left (no simple
   // completion exists), or after `budget` expansions with the smallest key left.
   double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
-  bool stop_now();
+  // Has the budget run out (Budget)? The clock is read and the memory counted every 32 calls
+  // (a few hundred partial paths, tens of kilobytes, can come between two counts).
+  bool stop_now() {
+    if (stopped_) return true;
+    const std::atomic<bool>* c = opt_.budget.cancel;
+    if ((++ticks_ & 31) != 0 && ws_.arena.size() < arena_cap_ &&
+        !(c && c->load(std::memory_order_relaxed)))
+      return false;
+    return stop_slow();
+  }
+  [[gnu::noinline]] bool stop_slow();
+  // What the query holds beyond the graph: partial paths, queues, per-edge and per-node arrays.
+  size_t memory_bytes() const;
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
   [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
                                              uint32_t in_edge, double g, Point at);
@@ -457,6 +482,9 @@ class Search {
   uint64_t expansions_at_path_ = 0;
 
   uint32_t ticks_ = 0;  // stop_now calls, for the clock check
+  // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
+  const size_t arena_cap_ = std::min<size_t>(
+      opt_.budget.max_partial_paths ? opt_.budget.max_partial_paths : kGoal - 1, kGoal - 1);
   const bool constrained_ = !c_.empty();
 };
 
@@ -600,36 +628,38 @@ bool Search::simple_after(uint32_t from, Point p) const {
 
 bool Search::touches_path(uint32_t id, Point a, Point b, bool skip_last) const {
   // One arena read a segment, no chain to load: walks from the leaf, segment (c, d) into node k,
-  // until the box of the points left (start to d) misses the segment's box.
+  // and skips the block of a node whose box misses the segment's box, so a long path costs
+  // about log^2 of its length where its far parts lie elsewhere.
   const Arena& arena = ws_.arena;
   const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
   const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
   uint32_t k = id;
-  if (skip_last) {
-    k = arena[k].parent;
-    if (k == kNone) return false;
-  }
-  Point d = arena[k].at();
-  while (true) {
+  if (skip_last) k = arena[k].parent;
+  while (k != kNone) {
     const PartialPath& node = arena[k];
-    if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) return false;
+    if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) {
+      k = node.jump;
+      continue;
+    }
     const uint32_t up = node.parent;
-    const Point c = up == kNone ? s_ : arena[up].at();
+    const Point c = up == kNone ? s_ : arena[up].at(), d = node.at();
     if (!(std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 ||
           std::min(c.y, d.y) > y1) &&
         segments_touch(a, b, c, d))
       return true;
-    if (up == kNone) return false;
-    d = c;
     k = up;
   }
+  return false;
 }
 
 bool Search::continuation_touches(uint32_t id) const {
   const PartialPath& pp = ws_.arena[id];
   EdgeId x = pp.in_edge;
   Point a = pp.at();
-  for (bool first = true;; first = false) {
+  // A very long continuation is not followed to its end: the answer only decides whether a
+  // bound is tried.
+  for (uint32_t n = 0; n < kLongContinuation; ++n) {
+    const bool first = n == 0;
     // h strictly decreases along via, so the walk ends at the goal.
     const uint32_t y = ws_.h.via(x);
     const Point b = y == kGoal ? t_ : g_.node(g_.target(y)).point();
@@ -638,6 +668,7 @@ bool Search::continuation_touches(uint32_t id) const {
     a = b;
     x = y;
   }
+  return false;
 }
 
 bool Search::inherits_witness(uint32_t id, uint64_t key) {
@@ -681,18 +712,21 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   double goal_cost = kInf;  // the best completion found, and its last edge
   EdgeId goal_from = kNone;
   auto& segs = ws_.bound_path;
-  load_chain(id);
   segs.clear();
+  if (pp.depth <= kFlatDepth) load_chain(id);
   int64_t bx0 = s_.x, by0 = s_.y, bx1 = s_.x, by1 = s_.y;  // the box of the whole path
-  for (size_t i = 1; i < ws_.chain.size(); ++i) {
+  for (size_t i = 1; pp.depth <= kFlatDepth && i < ws_.chain.size(); ++i) {
     const Point c = ws_.chain[i - 1], d = ws_.chain[i];
     segs.push_back({std::min(c.x, d.x), std::min(c.y, d.y), std::max(c.x, d.x),
                     std::max(c.y, d.y), c, d});
     bx0 = std::min(bx0, d.x), by0 = std::min(by0, d.y);
     bx1 = std::max(bx1, d.x), by1 = std::max(by1, d.y);
   }
-  // Does segment ab touch the path, its last segment excepted when ab starts at v?
+  // Does segment ab touch the path, its last segment excepted when ab starts at v? A long path
+  // is walked in the arena (its blocks' boxes), a short one in a local copy.
+  const bool deep = pp.depth > kFlatDepth;
   auto touches = [&](Point a, Point b, bool from_v) {
+    if (deep) return touches_path(id, a, b, from_v);
     const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
     const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
     if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) return false;
@@ -830,28 +864,52 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
 uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
                      Point at) {
   ws_.arena.push_back(
-      {parent, vertex, in_edge, depth, 0, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
+      {parent, vertex, in_edge, depth, 0, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0, kNone});
   return uint32_t(ws_.arena.size() - 1);
 }
 
 void Search::set_box(uint32_t id) {
   PartialPath& p = ws_.arena[id];
-  const PartialPath* q = p.parent == kNone ? nullptr : &ws_.arena[p.parent];
-  const int32_t sx = int32_t(s_.x), sy = int32_t(s_.y);
-  p.x0 = std::min(p.x, q ? q->x0 : sx);
-  p.y0 = std::min(p.y, q ? q->y0 : sy);
-  p.x1 = std::max(p.x, q ? q->x1 : sx);
-  p.y1 = std::max(p.y, q ? q->y1 : sy);
+  const uint32_t d = p.depth, from = d <= kFlatDepth ? 0 : d & (d - 1);
+  int32_t x0 = p.x, y0 = p.y, x1 = p.x, y1 = p.y;
+  // Points from depth `from` to d - 1: the blocks of the parent, its jump, ... down to `from`.
+  uint32_t k = p.parent;
+  while (k != kNone && ws_.arena[k].depth > from) {
+    const PartialPath& q = ws_.arena[k];
+    x0 = std::min(x0, q.x0), y0 = std::min(y0, q.y0);
+    x1 = std::max(x1, q.x1), y1 = std::max(y1, q.y1);
+    k = q.jump;
+  }
+  if (k == kNone) {  // the block starts at the start
+    x0 = std::min(x0, int32_t(s_.x)), y0 = std::min(y0, int32_t(s_.y));
+    x1 = std::max(x1, int32_t(s_.x)), y1 = std::max(y1, int32_t(s_.y));
+  } else {
+    x0 = std::min(x0, ws_.arena[k].x), y0 = std::min(y0, ws_.arena[k].y);
+    x1 = std::max(x1, ws_.arena[k].x), y1 = std::max(y1, ws_.arena[k].y);
+  }
+  p.x0 = x0, p.y0 = y0, p.x1 = x1, p.y1 = y1;
+  p.jump = k;
 }
 
-bool Search::stop_now() {
-  if (stopped_) return true;
-  // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
-  if (ws_.arena.size() >= std::min<size_t>(opt_.max_partial_paths, kGoal - 1)) {
+size_t Search::memory_bytes() const {
+  return ws_.arena.size() * sizeof(PartialPath) +
+         (ws_.open.size() + ws_.backward.size() + ws_.bound_open.size()) *
+             sizeof(RadixHeap::Entry) +
+         (ws_.heap.size() + ws_.secondary.size()) * sizeof(HeapEntry) +
+         ws_.layer.size() * sizeof(uint32_t) + ws_.h.bytes() + ws_.bound.bytes() +
+         ws_.witness_pool.size() * sizeof(uint32_t) +
+         ws_.witness_of.size() * (sizeof(Workspace::Impl::Witness) + 2 * sizeof(void*)) +
+         (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t));
+}
+
+bool Search::stop_slow() {
+  const Budget& b = opt_.budget;
+  if (ws_.arena.size() >= arena_cap_ ||
+      (b.max_memory_mb && memory_bytes() > (b.max_memory_mb << 20))) {
     res_.status = Status::memory_limit;
-  } else if (opt_.cancel && opt_.cancel->load(std::memory_order_relaxed)) {
+  } else if (b.cancel && b.cancel->load(std::memory_order_relaxed)) {
     res_.status = Status::cancelled;
-  } else if (opt_.time_limit_ms > 0 && (++ticks_ & 31) == 0 && elapsed_ms() > opt_.time_limit_ms) {
+  } else if (b.time_limit_ms > 0 && elapsed_ms() > b.time_limit_ms) {
     res_.status = Status::time_limit;
   } else {
     return false;
@@ -949,8 +1007,11 @@ void Search::best_first() {
       ws_.arena[top].level = kDead;  // so are its children still queued
       continue;
     }
+    // A search that follows one long path takes about as many expansions as the path has
+    // segments: the bound is tried only beyond that.
     if (pp.in_edge != kNone && pp.level != kExact &&
-        res_.stats.expansions - expansions_at_path_ >= opt_.simple_bound_after) {
+        res_.stats.expansions - expansions_at_path_ >=
+            opt_.simple_bound_after + (opt_.simple_bound_after ? 2 * uint64_t{pp.depth} : 0)) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
       // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
       // when no simple completion exists; its subtree is not made until then.
@@ -1101,6 +1162,7 @@ void Search::run() {
     std::stable_sort(res_.paths.begin(), res_.paths.end(),
                      [](const Path& a, const Path& b) { return a.length < b.length; });
   res_.stats.peak_partial_paths = ws_.arena.size();
+  res_.stats.memory_bytes = memory_bytes();
 }
 
 }  // namespace

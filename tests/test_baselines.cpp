@@ -277,16 +277,16 @@ TEST(HAStar, BudgetsStopTheSearch) {
   BaselineOptions o;
   o.k = 1000000;
   std::atomic<bool> cancel{true};
-  o.cancel = &cancel;
+  o.budget.cancel = &cancel;
   EXPECT_EQ(ha.find_paths({0, 2}, {4, 2}, o).status, Status::cancelled);
-  o.cancel = nullptr;
+  o.budget.cancel = nullptr;
   o.max_states = 500;
   const QueryResult r = ha.find_paths({0, 2}, {4, 2}, o);
   EXPECT_EQ(r.status, Status::memory_limit);
   EXPECT_LE(r.stats.peak_partial_paths, 501u);
   check_answer(grid, {0, 2}, {4, 2}, r, "memory limit");
   o.max_states = 10'000'000;
-  o.time_limit_ms = 1e-6;
+  o.budget.time_limit_ms = 1e-6;
   EXPECT_EQ(ha.find_paths({0, 2}, {4, 2}, o).status, Status::time_limit);
 }
 

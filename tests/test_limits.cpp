@@ -57,7 +57,7 @@ TEST(Limits, PartialPathCapHolds) {
       QueryOptions o;
       o.k = 1'000'000;
       o.search = kind;
-      o.max_partial_paths = cap;
+      o.budget.max_partial_paths = cap;
       const QueryResult r = find_paths(g, kStart, kGoal, o);
       const std::string what = std::string(to_string(kind)) + " cap " + std::to_string(cap);
       EXPECT_EQ(r.status, Status::memory_limit) << what;
@@ -75,12 +75,12 @@ TEST(Limits, ResidentMemoryFollowsTheCap) {
   const long before_kb = max_rss_kb();
   QueryOptions o;
   o.k = 100'000'000;
-  o.max_partial_paths = 1'000'000;
+  o.budget.max_partial_paths = 1'000'000;
   const QueryResult r = find_paths(g, kStart, kGoal, o);
   const long grown_kb = max_rss_kb() - before_kb;
   EXPECT_EQ(r.status, Status::memory_limit);
   // ASan keeps freed blocks in a quarantine (256 MB by default) and pads every block.
-  const long bound_kb = long(o.max_partial_paths * 150 / 1024) + (kSanitized ? 640 : 64) * 1024;
+  const long bound_kb = long(o.budget.max_partial_paths * 150 / 1024) + (kSanitized ? 640 : 64) * 1024;
   EXPECT_LE(grown_kb, bound_kb) << "peak partial paths " << r.stats.peak_partial_paths;
   RecordProperty("rss_growth_kb", int(grown_kb));
 }
@@ -93,14 +93,14 @@ TEST(Limits, TimeLimitHolds) {
     QueryOptions o;
     o.k = 100'000'000;
     o.search = kind;
-    o.time_limit_ms = 50;
-    o.max_partial_paths = size_t(1) << 31;
+    o.budget.time_limit_ms = 50;
+    o.budget.max_partial_paths = size_t(1) << 31;
     const auto t0 = std::chrono::steady_clock::now();
     const QueryResult r = find_paths(g, kStart, kGoal, o);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.status, Status::time_limit) << to_string(kind);
-    EXPECT_LE(ms, o.time_limit_ms + (kSanitized ? 1000 : 100)) << to_string(kind);
+    EXPECT_LE(ms, o.budget.time_limit_ms + (kSanitized ? 1000 : 100)) << to_string(kind);
     RecordProperty(std::string("overshoot_ms_") + std::string(to_string(kind)), int(ms - 50));
   }
 }
@@ -117,14 +117,14 @@ TEST(Limits, TimeLimitCoversTheHeuristic) {
     QueryOptions o;
     o.k = 100'000'000;
     o.search = kind;
-    o.time_limit_ms = 5;
+    o.budget.time_limit_ms = 5;
     const auto t0 = std::chrono::steady_clock::now();
     const QueryResult r = find_paths(g, {0, 0}, {511, 511}, o);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(r.reachable);
     EXPECT_EQ(r.status, Status::time_limit) << to_string(kind);
-    EXPECT_LE(ms, o.time_limit_ms + (kSanitized ? 1000 : 100))
+    EXPECT_LE(ms, o.budget.time_limit_ms + (kSanitized ? 1000 : 100))
         << to_string(kind) << ": connect " << r.stats.connect_ms << " ms, search "
         << r.stats.search_ms << " ms";
   }

@@ -102,12 +102,12 @@ TEST(Search, BudgetsStopTheSearch) {
   const TangentGraph g = TangentGraph::build(grid);
   QueryOptions opt;
   opt.k = 100000;
-  opt.max_partial_paths = 5000;
+  opt.budget.max_partial_paths = 5000;
   const QueryResult mem = find_paths(g, {59, 72}, {109, 214}, opt);
   EXPECT_EQ(mem.status, Status::memory_limit);
   EXPECT_LE(mem.stats.peak_partial_paths, 5000u + 64u);
-  opt.max_partial_paths = 100'000'000;
-  opt.time_limit_ms = 20;
+  opt.budget.max_partial_paths = 100'000'000;
+  opt.budget.time_limit_ms = 20;
   // Whatever the machine's load, 100000 classes are not found in 20 ms: the limit must stop it
   // (how many paths it found first depends on the load, so that is not asserted).
   const QueryResult time = find_paths(g, {59, 72}, {109, 214}, opt);
@@ -122,11 +122,11 @@ TEST(Search, AWorkspaceReusedAfterTheMemoryLimitStartsAfresh) {
   Workspace ws;
   QueryOptions big;
   big.k = 100000;
-  big.max_partial_paths = 5000;
+  big.budget.max_partial_paths = 5000;
   EXPECT_EQ(find_paths(g, {59, 72}, {109, 214}, big, ws).status, Status::memory_limit);
   QueryOptions small;
   small.k = 5;
-  small.max_partial_paths = 5000;
+  small.budget.max_partial_paths = 5000;
   const QueryResult r = find_paths(g, {59, 72}, {109, 214}, small, ws);
   EXPECT_EQ(r.status, Status::k_reached);
   EXPECT_EQ(r.paths.size(), 5u);

@@ -95,7 +95,7 @@ QueryResult query(const TangentGraph& g, Cell s, Cell t, int k, SearchKind kind,
   QueryOptions o;
   o.k = k;
   o.search = kind;
-  o.max_partial_paths = max_partial_paths;
+  o.budget.max_partial_paths = max_partial_paths;
   o.simple_bound_after = simple_bound_after;
   return find_paths(g, s, t, o);
 }
@@ -461,7 +461,7 @@ TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
     const std::string what = describe(GetParam().map, pr);
     QueryOptions lazy;
     lazy.k = 60;
-    lazy.max_partial_paths = kBundledCap;
+    lazy.budget.max_partial_paths = kBundledCap;
     QueryOptions full = lazy;
     full.constraints.max_length_ratio = 1e9;
     const QueryResult a = find_paths(graph, pr.start, pr.goal, lazy);

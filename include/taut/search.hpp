@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "taut/budget.hpp"
 #include "taut/path.hpp"
 #include "taut/tangent_graph.hpp"
 
@@ -28,7 +29,8 @@ enum class Status {
   k_reached,     ///< K paths were found
   exhausted,     ///< fewer classes exist than asked for; all of them were returned
   time_limit,    ///< the time budget ran out; the paths found so far are returned
-  memory_limit,  ///< the cap on stored partial paths was hit; the paths so far are returned
+  memory_limit,  ///< the memory cap (or the cap on partial paths) was hit; the paths so far
+                 ///< are returned
   cancelled,     ///< the caller's cancel flag was raised
 };
 std::string_view to_string(Status s);
@@ -69,9 +71,7 @@ struct QueryOptions {
   int k = 10;                ///< number of paths wanted (>= 1; see unlimited_k)
   bool unlimited_k = false;  ///< all classes (only with a bound: max_length_ratio)
   SearchKind search = SearchKind::best;
-  double time_limit_ms = 0;                   ///< wall-clock budget of the search; <= 0: none
-  size_t max_partial_paths = 20'000'000;      ///< cap on stored partial paths (~60 bytes each)
-  const std::atomic<bool>* cancel = nullptr;  ///< raised by another thread to stop the search
+  Budget budget;  ///< time, memory, cancellation (taut/budget.hpp: the same defaults everywhere)
   /// best: the simplicity-aware bound (docs/search.md) is tried on partial paths taken after
   /// this many expansions without a new path; 0 tries it on every one. A tuning knob: the
   /// answer is the same for every value.
@@ -86,6 +86,7 @@ struct QueryStats {
   double search_ms = 0;
   uint64_t expansions = 0;        ///< partial paths taken from the queue and extended
   size_t peak_partial_paths = 0;  ///< partial paths stored at the end (the arena only grows)
+  size_t memory_bytes = 0;        ///< what Budget::max_memory_mb counts, at the end
   uint64_t simple_bounds = 0;        ///< simplicity-aware bounds computed (docs/search.md)
   uint64_t simple_bound_steps = 0;   ///< edges those bounds' searches took, all together
   size_t start_neighbours = 0;

@@ -34,8 +34,8 @@ class Budget {
  public:
   explicit Budget(const BaselineOptions& o, unsigned stride = 256)
       : t0_(std::chrono::steady_clock::now()),
-        limit_ms_(o.time_limit_ms),
-        cancel_(o.cancel),
+        limit_ms_(o.budget.time_limit_ms),
+        cancel_(o.budget.cancel),
         stride_(stride) {}
   /// True when the search must stop; `why` is set to time_limit or cancelled.
   bool stop(Status& why) {

@@ -187,14 +187,14 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
       throw BadRequest("avoid " + std::string(a) + ": needs X0 <= X1 and Y0 <= Y1");
     q.constraints.avoid.push_back({v[0], v[1], v[2], v[3]});
   }
-  q.time_limit_ms = lim.max_time_limit_ms;
+  q.budget.time_limit_ms = lim.max_time_limit_ms;
   if (const auto* t = get("time_limit")) {
-    q.time_limit_ms = parse_number(*t, "time_limit");
-    if (!(q.time_limit_ms > 0) || q.time_limit_ms > lim.max_time_limit_ms)
+    q.budget.time_limit_ms = parse_number(*t, "time_limit");
+    if (!(q.budget.time_limit_ms > 0) || q.budget.time_limit_ms > lim.max_time_limit_ms)
       throw BadRequest("time_limit must be more than 0 and at most " +
                        std::to_string(int(lim.max_time_limit_ms)) + " ms");
   }
-  q.max_partial_paths = lim.max_partial_paths;
+  q.budget.max_partial_paths = lim.max_partial_paths;
   return r;
 }
 
@@ -492,7 +492,7 @@ HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
   const auto t0 = Clock::now();
   const Grid& grid = graph->grid();
   PathsRequest req = preq;
-  req.options.cancel = cancel;
+  req.options.budget.cancel = cancel;
   Workspace workspace;  // this request's own: the graph is shared, nothing else is
   AnswerInfo a;
   try {

@@ -11,13 +11,16 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "taut/budget.hpp"
+
 namespace taut::baselines {
 
 /// @brief Budgets and parameters of one baseline query.
 struct BaselineOptions {
   int k = 10;                                 ///< number of classes wanted (>= 1)
-  double time_limit_ms = 0;                   ///< wall-clock budget; <= 0: none
-  const std::atomic<bool>* cancel = nullptr;  ///< raised by another thread to stop the search
+  /// Time and cancellation, as for find_paths (taut/budget.hpp); the memory cap of HA* and
+  /// HTheta* is max_states, RHCF's is its graph.
+  Budget budget;
   /// HA*/HTheta*: cap on stored (cell, word) states (about 40 bytes each); reaching it ends the
   /// search with Status::memory_limit.
   size_t max_states = 10'000'000;
