@@ -77,11 +77,9 @@ struct PartialPath {
   // bits (kMaxSide).
   int32_t x, y;
   int32_t x0, y0, x1, y1;
-  // The block of the box: the path's points from depth `depth & (depth - 1)` (a Fenwick
-  // decomposition of the path; from the start up to depth kFlatDepth) to here; jump is the
-  // partial path at that depth (kNone: the start), so a walk down the path skips a block whose
-  // box misses a segment.
-  uint32_t jump;
+  // The box covers the path's points from depth `depth & (depth - 1)` (a Fenwick decomposition
+  // of the path; from the start up to depth kFlatDepth) to here; Search::jump gives the partial
+  // path at that depth, so a walk down the path skips a block whose box misses a segment.
   Point at() const { return {x, y}; }
 };
 
@@ -139,14 +137,14 @@ class RadixHeap {
   size_t size() const { return size_; }
   uint64_t last() const { return last_; }  ///< key of the last entry popped (0 before any)
   // A key below the last popped one (an f a rounding error below its parent's) is raised to it.
-  void push(uint64_t key, uint32_t id) {
+  [[gnu::always_inline]] void push(uint64_t key, uint32_t id) {
     key = std::max(key, last_);
     const size_t b = bucket(key);
     buckets_[b].push_back({key, id});
     used_ |= uint64_t{b != 0} << ((b - 1) & 63);
     ++size_;
   }
-  Entry pop() {
+  [[gnu::always_inline]] Entry pop() {
     if (buckets_[0].empty()) {
       // The lowest non-empty bucket; its smallest key becomes the new last, and its entries
       // all land in lower buckets.
@@ -226,10 +224,10 @@ double turn_cosine(Point a, Point b, Point c) {
 class EdgeValues {
  public:
   struct Entry {
-    double h;       // valid when seen == the current stamp
-    uint32_t seen;  // stamp of the query that set h
-    uint32_t done;  // stamp of the query that settled the edge
-    uint32_t via;   // the successor edge that gave h (kGoal: finishing at the goal)
+    double h;           // valid when seen == the current stamp
+    uint32_t seen : 31;  // stamp of the query that set h
+    uint32_t done : 1;   // and that query settled the edge
+    uint32_t via;        // the successor edge that gave h (kGoal: finishing at the goal)
   };
   // Starts a query over `n` edges: every value unset, nothing settled.
   void reset(size_t n) {
@@ -241,27 +239,30 @@ class EdgeValues {
       size_ = n;
       stamp_ = 0;
     }
-    if (++stamp_ == 0) {  // the stamp wrapped: clear once, start again
+    if (++stamp_ == kStamps) {  // the stamp wrapped: clear once, start again
       std::memset(static_cast<void*>(data_), 0, size_ * sizeof(Entry));
       stamp_ = 1;
     }
   }
   double h(size_t e) const { return data_[e].seen == stamp_ ? data_[e].h : kInf; }
-  size_t bytes() const { return size_ * sizeof(Entry); }
-  bool settled(size_t e) const { return data_[e].done == stamp_; }
   uint32_t via(size_t e) const { return data_[e].via; }
+  size_t bytes() const { return size_ * sizeof(Entry); }
+  bool settled(size_t e) const { return data_[e].seen == stamp_ && data_[e].done; }
   void set(size_t e, double h, uint32_t via) {
-    data_[e].h = h;
-    data_[e].seen = stamp_;
-    data_[e].via = via;
+    Entry& x = data_[e];
+    if (x.seen != stamp_) x.done = 0;
+    x.h = h;
+    x.seen = stamp_ & (kStamps - 1);
+    x.via = via;
   }
-  void settle(size_t e) { data_[e].done = stamp_; }
+  void settle(size_t e) { data_[e].done = 1; }
   EdgeValues() = default;
   EdgeValues(const EdgeValues&) = delete;
   EdgeValues& operator=(const EdgeValues&) = delete;
   ~EdgeValues() { std::free(data_); }
 
  private:
+  static constexpr uint32_t kStamps = 1u << 31;
   Entry* data_ = nullptr;
   size_t size_ = 0;
   uint32_t stamp_ = 0;
@@ -349,6 +350,7 @@ struct Workspace::Impl {
     Point c, d;
   };
   std::vector<Segment> bound_path;
+  std::vector<uint32_t> jumps;  // per partial path deeper than kFlatDepth: Search::jump
   // Its reachability search back from the goal over nodes: a stamp per node and a queue.
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
@@ -437,6 +439,10 @@ class Search {
   // The box of partial path id from its parent's (set when the parent was expanded); every
   // path a chain walk passes has been expanded, so has its box.
   [[gnu::always_inline]] inline void set_box(uint32_t id);
+  // The partial path where the box of partial path id (expanded) begins; kNone: the start.
+  uint32_t jump(uint32_t id) const {
+    return ws_.arena[id].depth <= kFlatDepth ? kNone : ws_.jumps[id];
+  }
   // Extends partial path id with every allowed successor; calls emit(child id, f).
   // With lazy, the no-loop test is left to the caller (done when the child is taken).
   // kConstrained false compiles every extra-constraint test out: the default query pays nothing.
@@ -638,7 +644,8 @@ bool Search::touches_path(uint32_t id, Point a, Point b, bool skip_last) const {
   while (k != kNone) {
     const PartialPath& node = arena[k];
     if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) {
-      k = node.jump;
+      if (node.depth <= kFlatDepth) return false;  // the box holds every point down to the start
+      k = ws_.jumps[k];
       continue;
     }
     const uint32_t up = node.parent;
@@ -864,7 +871,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
 uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
                      Point at) {
   ws_.arena.push_back(
-      {parent, vertex, in_edge, depth, 0, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0, kNone});
+      {parent, vertex, in_edge, depth, 0, g, int32_t(at.x), int32_t(at.y), 0, 0, 0, 0});
   return uint32_t(ws_.arena.size() - 1);
 }
 
@@ -878,7 +885,7 @@ void Search::set_box(uint32_t id) {
     const PartialPath& q = ws_.arena[k];
     x0 = std::min(x0, q.x0), y0 = std::min(y0, q.y0);
     x1 = std::max(x1, q.x1), y1 = std::max(y1, q.y1);
-    k = q.jump;
+    k = jump(k);
   }
   if (k == kNone) {  // the block starts at the start
     x0 = std::min(x0, int32_t(s_.x)), y0 = std::min(y0, int32_t(s_.y));
@@ -888,7 +895,10 @@ void Search::set_box(uint32_t id) {
     x1 = std::max(x1, ws_.arena[k].x), y1 = std::max(y1, ws_.arena[k].y);
   }
   p.x0 = x0, p.y0 = y0, p.x1 = x1, p.y1 = y1;
-  p.jump = k;
+  if (d > kFlatDepth) {
+    if (ws_.jumps.size() <= id) ws_.jumps.resize(size_t{id} + 1, kNone);
+    ws_.jumps[id] = k;
+  }
 }
 
 size_t Search::memory_bytes() const {
@@ -1008,10 +1018,11 @@ void Search::best_first() {
       continue;
     }
     // A search that follows one long path takes about as many expansions as the path has
-    // segments: the bound is tried only beyond that.
+    // segments: beyond kFlatDepth, the bound is tried only after twice that.
     if (pp.in_edge != kNone && pp.level != kExact &&
         res_.stats.expansions - expansions_at_path_ >=
-            opt_.simple_bound_after + (opt_.simple_bound_after ? 2 * uint64_t{pp.depth} : 0)) {
+            opt_.simple_bound_after +
+                (opt_.simple_bound_after && pp.depth > kFlatDepth ? 2 * uint64_t{pp.depth} : 0)) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
       // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
       // when no simple completion exists; its subtree is not made until then.
@@ -1130,6 +1141,7 @@ void Search::paper() {
 
 void Search::run() {
   ws_.arena.clear();
+  ws_.jumps.clear();
   ws_.witness_pool.clear();
   ws_.witness_of.clear();
   ws_.heap.clear();
