@@ -25,6 +25,12 @@ void add_serve_options(CLI::App& cmd, ServeArgs& args) {
                  "Search time budget per request in ms: the default and the cap")
       ->check(CLI::Range(1.0, 600'000.0))
       ->default_str(std::to_string(int(l.max_time_limit_ms)));
+  cmd.add_option("--max-memory", l.max_memory_mb,
+                 "Memory budget of each search in MiB beyond the graph (at most --workers "
+                 "searches run at once)")
+      ->type_name("MB")
+      ->check(CLI::Range(size_t{1}, size_t{1} << 24))
+      ->default_str(std::to_string(l.max_memory_mb));
   cmd.add_option("--workers", l.threads, "Worker threads (searches run at the same time)")
       ->check(CLI::Range(1, 256))
       ->default_str(std::to_string(l.threads));

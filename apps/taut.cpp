@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -391,8 +392,9 @@ struct PathsCommand {
   std::string frame = "grid";
   int k = 10;
   std::string search = "best";
-  double time_limit_ms = 10000;
-  long long max_partial = 10'000'000;
+  double time_limit_ms = Budget::kDefaultTimeLimitMs;
+  uint64_t max_memory_mb = Budget::kDefaultMemoryMb;
+  long long max_partial = 0;
   double max_turn = 0, max_length_ratio = 0;
   std::vector<std::string> avoid;
   std::string json, svg, scen, tsv;
@@ -426,11 +428,18 @@ void add_paths_command(CLI::App& app, PathsCommand& c) {
   cmd->add_option("--time-limit", c.time_limit_ms,
                   "Search time budget in ms (0: none); the paths found so far are returned")
       ->type_name("MS")
-      ->default_str("10000");
+      ->default_str(format("%g", Budget::kDefaultTimeLimitMs));
+  cmd->add_option("--max-memory", c.max_memory_mb,
+                  "Memory budget of the search in MiB beyond the graph (0: none); the paths "
+                  "found so far are returned")
+      ->type_name("MB")
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 24))
+      ->default_str(std::to_string(Budget::kDefaultMemoryMb));
   cmd->add_option("--max-partial", c.max_partial,
-                  "Cap on stored partial paths (about 60 bytes each)")
+                  "Cap on stored partial paths (0: none), a limit that does not depend on the "
+                  "machine")
       ->type_name("N")
-      ->default_str("10000000");
+      ->default_str("0");
   cmd->add_option("--max-turn", c.max_turn,
                   "Edge-transfer constraint: turning angle at every bend at most DEG degrees")
       ->type_name("DEG");
@@ -477,6 +486,7 @@ QueryOptions query_options(const PathsCommand& c) {
   q.unlimited_k = all_within_bound(c);
   q.search = parse_search_kind(c.search);
   q.budget.time_limit_ms = c.time_limit_ms;
+  q.budget.max_memory_mb = size_t(c.max_memory_mb);
   q.budget.max_partial_paths = size_t(c.max_partial);
   q.constraints.max_turn_deg = c.max_turn;
   q.constraints.max_length_ratio = c.max_length_ratio;
@@ -497,8 +507,9 @@ void validate_paths_usage(const PathsCommand& c) {
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
       throw UsageError("Could not convert: --max-partial = " + text + " (see taut --help)");
   }
-  if (c.max_partial < 1)
-    throw UsageError("--max-partial must be at least 1, found " + std::to_string(c.max_partial));
+  if (c.max_partial < 0)
+    throw UsageError("--max-partial must be 0 (none) or a positive number of partial paths, "
+                     "found " + std::to_string(c.max_partial));
   if (c.cmd->count("--max-turn") && !(c.max_turn > 0 && c.max_turn <= 180))
     throw UsageError("--max-turn must be in (0, 180] degrees, found " + format("%g", c.max_turn));
   if (c.cmd->count("--max-length-ratio") && !(c.max_length_ratio >= 1))

@@ -15,7 +15,7 @@ const taut::io::ViewerServer& server() {
     taut::io::ServeLimits limits;
     limits.max_time_limit_ms = 20;
     limits.max_k = 50;
-    limits.max_partial_paths = 20'000;
+    limits.max_memory_mb = 2;
     auto graph =
         std::make_shared<const taut::TangentGraph>(taut::TangentGraph::build(taut::fuzz::fixed_grid(2)));
     return std::make_unique<taut::io::ViewerServer>(graph, taut::io::ServedMap{"fuzz.map", {}, 1},

@@ -96,12 +96,14 @@ TEST(AnswerJson, ExactText) {
       "3], [6.5, 2.5]]}\n"
       "  ],\n"
       "  \"graph\": {\"nodes\": 4, \"edges\": 4},\n"
-      "  \"timing_ms\": {\"graph\": 1.5, \"connect\": 0.123, \"search\": 2.0, \"total\": 4.001}\n"
+      "  \"timing_ms\": {\"graph\": 1.5, \"connect\": 0.123, \"search\": 2.0, \"total\": 4.001},\n"
+      "  \"stats\": {\"expansions\": 0, \"peak_partial_paths\": 0, \"memory_bytes\": 0}\n"
       "}";
   EXPECT_EQ(io::format_json(io::answer_to_json(a)), want);
   a.include_timing = false;
   const std::string no_timing = io::format_json(io::answer_to_json(a));
   EXPECT_EQ(no_timing.find("timing_ms"), std::string::npos);
+  EXPECT_EQ(no_timing.find("stats"), std::string::npos);
   EXPECT_EQ(no_timing, io::format_json(io::answer_to_json(a)));  // deterministic
   a.result.paths.clear();
   a.result.reachable = false;

@@ -83,7 +83,8 @@ class Basics(Base):
         self.expect_error(2, q + ["-k", "many"], "-k", "many")
         self.expect_error(2, q + ["--time-limit", "-5"], "--time-limit")
         self.expect_error(2, q + ["--time-limit", "soon"], "--time-limit")
-        self.expect_error(2, q + ["--max-partial", "0"], "--max-partial")
+        self.expect_error(2, q + ["--max-partial", "-1"], "--max-partial")
+        self.expect_error(2, q + ["--max-memory", "-1"], "--max-memory")
         self.expect_error(2, q + ["--search", "fast"], "--search")
         self.expect_error(2, q + ["--first", "3"], "--first needs --scen")
         self.expect_error(2, q + ["--svg-graph"], "--svg-graph needs --svg")
@@ -256,12 +257,14 @@ class Paths(Base):
     def test_answer_json(self):
         text, a = self.answer("-k", "5")
         self.assertEqual(list(a), ["map", "start", "goal", "k", "search", "status", "reachable",
-                                   "paths", "graph", "timing_ms"])
+                                   "paths", "graph", "timing_ms", "stats"])
         self.assertEqual(a["map"], {"file": BLOCK, "width": 7, "height": 5})
         self.assertEqual((a["start"], a["goal"], a["k"]), ([0, 2], [6, 2], 5))
         self.assertEqual((a["search"], a["status"], a["reachable"]), ("best", "exhausted", True))
         self.assertEqual(a["graph"], {"nodes": 4, "edges": 4})
         self.assertEqual(list(a["timing_ms"]), ["graph", "connect", "search", "total"])
+        self.assertEqual(list(a["stats"]), ["expansions", "peak_partial_paths", "memory_bytes"])
+        self.assertGreater(a["stats"]["memory_bytes"], 0)
         self.assertEqual(len(a["paths"]), 2)  # above and below the obstacle
         want = [[[0.5, 2.5], [2, 2], [4, 2], [6.5, 2.5]], [[0.5, 2.5], [2, 3], [4, 3], [6.5, 2.5]]]
         for rank, p in enumerate(a["paths"]):
@@ -280,6 +283,7 @@ class Paths(Base):
         b, _ = self.answer("--no-timing")
         self.assertEqual(a, b)
         self.assertNotIn("timing_ms", a)
+        self.assertNotIn("stats", a)
 
     def test_human_summary(self):
         rc, out, err = run("paths", BERLIN, "--start", "59,72", "--goal", "109,214", "-k", "3")

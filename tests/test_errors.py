@@ -542,8 +542,8 @@ CASES = [
       "taut: --time-limit must be 0 (none) or a positive number of ms, found nan"),
     u("time limit not a number", Q + ["--time-limit", "soon"],
       "taut: Could not convert: --time-limit = soon (see taut --help)"),
-    u("partial-path cap zero", Q + ["--max-partial", "0"],
-      "taut: --max-partial must be at least 1, found 0"),
+    u("partial-path cap negative", Q + ["--max-partial", "-3"],
+      "taut: --max-partial must be 0 (none) or a positive number of partial paths, found -3"),
     u("partial-path cap beyond any integer", Q + ["--max-partial", "99999999999999999999"],
       "taut: Could not convert: --max-partial = 99999999999999999999 (see taut --help)"),
     u("`--start` given twice", Q + ["--start", "1,2"], "taut: --start given 2 times: give it once"),
@@ -581,6 +581,15 @@ CASES = [
       "taut: --scen runs the scenario's problems: leave out --start and --goal"),
     u("`--scen` with `--json`", ["paths", "block.map", "--scen", "s.scen", "--json", "-"],
       "taut: --json and --svg answer one query: leave them out with --scen"),
+    u("memory budget negative", Q + ["--max-memory", "-1"],
+      "taut: --max-memory: Value -1 not in range 0 to 16777216 (see taut --help)"),
+    u("memory budget not a whole number", Q + ["--max-memory", "1.5"],
+      "taut: --max-memory: Value 1.5 not in range 0 to 16777216 (see taut --help)"),
+    u("memory budget beyond its range", Q + ["--max-memory", "99999999999999999999"],
+      "taut: --max-memory: Value 99999999999999999999 not in range 0 to 16777216 (see taut "
+      "--help)"),
+    u("server memory budget zero", ["serve", "block.map", "--max-memory", "0"],
+      "taut: --max-memory: Value 0 not in range 1 to 16777216 (see taut --help)"),
 ]
 
 GROUPS = ["Map", "Scenario", "Graph", "Answer", "Ros", "Query", "Usage"]

@@ -239,6 +239,7 @@ TEST(Server, AnswersWithTheJsonOfTautPaths) {
   a.include_timing = false;
   Json served = j;
   served.erase("timing_ms");
+  served.erase("stats");
   EXPECT_EQ(io::format_json(served) + "\n", io::format_json(io::answer_to_json(a)) + "\n");
   // And the text is that formatter's (one key per line, a path per line), ending in a newline.
   EXPECT_EQ(res->body, io::format_json(j) + "\n");
@@ -288,6 +289,7 @@ TEST(Server, ARosMapAnswersInTheWorldFrameToo) {
   a.frame = map.frame;
   Json served = j;
   served.erase("timing_ms");
+  served.erase("stats");
   EXPECT_EQ(io::format_json(served), io::format_json(io::answer_to_json(a)));
   // /api/map tells the page the frame; the unframed server says nothing of one.
   EXPECT_EQ(get_json(c, "/api/map", 200)["frame"]["origin"], Json::array({-2.0, 1.0, 0.0}));

@@ -190,6 +190,12 @@ Json answer_to_json(const AnswerInfo& info) {
                           {"connect", round_ms(info.result.stats.connect_ms)},
                           {"search", round_ms(info.result.stats.search_ms)},
                           {"total", round_ms(info.total_ms)}};
+  // What the search held, which depends on the workspace's history (a server reuses them):
+  // left out with the timings, so that the rest is byte-identical for the same query.
+  if (info.include_timing)
+    j["stats"] = Json{{"expansions", info.result.stats.expansions},
+                      {"peak_partial_paths", info.result.stats.peak_partial_paths},
+                      {"memory_bytes", info.result.stats.memory_bytes}};
   return j;
 }
 

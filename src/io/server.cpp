@@ -194,7 +194,7 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
       throw BadRequest("time_limit must be more than 0 and at most " +
                        std::to_string(int(lim.max_time_limit_ms)) + " ms");
   }
-  q.budget.max_partial_paths = lim.max_partial_paths;
+  q.budget.max_memory_mb = lim.max_memory_mb;
   return r;
 }
 
@@ -239,6 +239,7 @@ std::string map_json(const Grid& grid, const TangentGraph& graph, const ServedMa
                     {"ms", std::round(map.graph_ms * 1000.0) / 1000.0}};
   j["limits"] = Json{{"max_k", lim.max_k},
                      {"max_time_limit_ms", lim.max_time_limit_ms},
+                     {"max_memory_mb", lim.max_memory_mb},
                      {"max_avoid", lim.max_avoid},
                      {"max_graph_edges", lim.max_graph_edges}};
   j["rows"] = Json::array();
@@ -1130,10 +1131,10 @@ ViewerServer::ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap 
   if (!graph) throw std::invalid_argument("ViewerServer needs a graph");
   if (limits.max_k < 1 || !(limits.max_time_limit_ms > 0) || limits.threads < 1 ||
       limits.max_connections < 1 || limits.request_timeout_ms < 1 || limits.idle_timeout_ms < 1 ||
-      limits.long_search_ms < 1 || limits.io_timeout_s < 1)
+      limits.long_search_ms < 1 || limits.io_timeout_s < 1 || limits.max_memory_mb < 1)
     throw std::invalid_argument(
-        "ViewerServer limits: max_k, max_time_limit_ms, threads, max_connections and the "
-        "timeouts must be at least 1");
+        "ViewerServer limits: max_k, max_time_limit_ms, max_memory_mb, threads, "
+        "max_connections and the timeouts must be at least 1");
   Impl& m = *impl_;
   m.graph = std::move(graph);
   m.map = std::move(map);

@@ -32,7 +32,7 @@ struct AnswerInfo {
   size_t graph_edges = 0;
   double graph_ms = 0;  ///< building or loading the graph
   double total_ms = 0;
-  /// Leave out "timing_ms", so that the same query gives byte-identical output.
+  /// Leave out "timing_ms" and "stats", so that the same query gives byte-identical output.
   bool include_timing = true;
   /// A map with a world frame (ROS maps): the answer also carries "frame" {"resolution",
   /// "origin": [x, y, yaw]} and, beside every path's "waypoints", "waypoints_world" in metres.
@@ -40,7 +40,8 @@ struct AnswerInfo {
 };
 
 /// @brief The answer object: {"map", "start", "goal", "k", "search", "status", "reachable",
-/// "paths", "graph", "timing_ms"}. Waypoints are in map units: corners are integers, cell
+/// "paths", "graph", "timing_ms", "stats"}: "stats" is {"expansions", "peak_partial_paths",
+/// "memory_bytes"} of QueryStats. Waypoints are in map units: corners are integers, cell
 /// centres end in .5. Times are rounded to microseconds; world coordinates to nanometres.
 Json answer_to_json(const AnswerInfo& info);
 

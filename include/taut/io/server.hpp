@@ -21,7 +21,9 @@ namespace taut::io {
 struct ServeLimits {
   int max_k = 1000;                      ///< largest k a request may ask for
   double max_time_limit_ms = 5000;       ///< per-request search budget: the default and the cap
-  size_t max_partial_paths = 4'000'000;  ///< per-request memory cap of the search (32 B each)
+  /// Per-request memory budget of the search in MiB (Budget::max_memory_mb, as
+  /// QueryStats::memory_bytes counts it): with 8 workers at most 2 GiB beyond the graph.
+  size_t max_memory_mb = 256;
   size_t max_avoid = 64;                 ///< avoid rectangles per request
   size_t max_request_bytes = 4096;       ///< request body cap (the API takes none)
   size_t max_graph_edges = 200'000;      ///< edges listed by /api/graph (evenly sampled beyond)
@@ -63,7 +65,7 @@ using Params = std::vector<std::pair<std::string, std::string>>;
 class ViewerServer {
  public:
   /// Serves `graph`; `map` is what the answers report about the map. Throws
-  /// std::invalid_argument for a null graph or a limit below 1.
+  /// std::invalid_argument for a null graph or a limit below 1 (max_memory_mb included).
   ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap map, ServeLimits limits = {});
   ~ViewerServer();
   ViewerServer(const ViewerServer&) = delete;
