@@ -144,7 +144,6 @@ int paper_mean(int k, int count, int reps) {
   return 0;
 }
 
-
 // The short queries, where a heuristic that ignores simplicity explodes: the `shortest` problems
 // of smallest optimal length of every scenario file in data/scen, and `pairs` seeded pairs of
 // neighbouring free cells (8-neighbours) per map, each at every K of `ks` with a time limit.
@@ -172,15 +171,16 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
     for (const auto& p : ps) {
       const std::string name = fs::path(p.map).stem().string();
       if (!only.empty() && name.find(only) == std::string::npos) continue;
-      by_map[name].push_back({name, f.filename().string() + ":" + std::to_string(p.line), p.start,
-                              p.goal});
+      by_map[name].push_back(
+          {name, f.filename().string() + ":" + std::to_string(p.line), p.start, p.goal});
     }
   }
   const taut::bench::MachineInfo mi = taut::bench::machine_info();
-  std::printf("# %s, %u cores, %s, %s; %d shortest problems per scenario file, %d neighbouring "
-              "pairs per map, time limit %.0f ms\n",
-              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), shortest,
-              pairs, limit_ms);
+  std::printf(
+      "# %s, %u cores, %s, %s; %d shortest problems per scenario file, %d neighbouring "
+      "pairs per map, time limit %.0f ms\n",
+      mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), shortest, pairs,
+      limit_ms);
   struct Row {
     double ms;
     std::string map, origin;
@@ -204,7 +204,8 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
       return z ^ (z >> 31);
     };
     for (int made = 0, tries = 0; made < pairs && tries < 1000000; ++tries) {
-      const taut::Cell a{int(next() % uint64_t(grid.width())), int(next() % uint64_t(grid.height()))};
+      const taut::Cell a{int(next() % uint64_t(grid.width())),
+                         int(next() % uint64_t(grid.height()))};
       const int d = int(next() % 8), dx[] = {1, 1, 0, -1, -1, -1, 0, 1},
                 dy[] = {0, 1, 1, 1, 0, -1, -1, -1};
       const taut::Cell b{a.x + dx[d], a.y + dy[d]};
@@ -230,7 +231,8 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
   auto pct = [](const std::vector<double>& v, double q) {
     return v.empty() ? 0.0 : v[std::min(v.size() - 1, size_t(q * double(v.size())))];
   };
-  std::printf("k\tqueries\tk_reached\texhausted\tother\tp50_ms\tp90_ms\tp99_ms\tmax_ms\tover_100ms\n");
+  std::printf(
+      "k\tqueries\tk_reached\texhausted\tother\tp50_ms\tp90_ms\tp99_ms\tmax_ms\tover_100ms\n");
   for (auto& [k, rs] : rows) {
     std::vector<double> t;
     size_t reached = 0, exhausted = 0, other = 0, slow = 0;

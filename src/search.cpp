@@ -64,9 +64,9 @@ constexpr uint64_t kBoundBudget = 256;
 
 // A partial path is a leaf of a prefix tree: its last vertex and a link to its parent.
 struct PartialPath {
-  uint32_t parent;   // kNone for a first segment (from the start)
-  uint32_t vertex;   // graph node, or kGoal
-  uint32_t in_edge;  // directed edge into vertex, or kNone when it comes from the start
+  uint32_t parent;      // kNone for a first segment (from the start)
+  uint32_t vertex;      // graph node, or kGoal
+  uint32_t in_edge;     // directed edge into vertex, or kNone when it comes from the start
   uint32_t depth : 24;  // segments so far
   // How far the simplicity-aware bound of this path has been computed (simple_bound): 0 never,
   // kExact, kDead or kChecked, else the budget level of the last try.
@@ -224,7 +224,7 @@ double turn_cosine(Point a, Point b, Point c) {
 class EdgeValues {
  public:
   struct Entry {
-    double h;           // valid when seen == the current stamp
+    double h;            // valid when seen == the current stamp
     uint32_t seen : 31;  // stamp of the query that set h
     uint32_t done : 1;   // and that query settled the edge
     uint32_t via;        // the successor edge that gave h (kGoal: finishing at the goal)
@@ -724,8 +724,8 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   int64_t bx0 = s_.x, by0 = s_.y, bx1 = s_.x, by1 = s_.y;  // the box of the whole path
   for (size_t i = 1; pp.depth <= kFlatDepth && i < ws_.chain.size(); ++i) {
     const Point c = ws_.chain[i - 1], d = ws_.chain[i];
-    segs.push_back({std::min(c.x, d.x), std::min(c.y, d.y), std::max(c.x, d.x),
-                    std::max(c.y, d.y), c, d});
+    segs.push_back(
+        {std::min(c.x, d.x), std::min(c.y, d.y), std::max(c.x, d.x), std::max(c.y, d.y), c, d});
     bx0 = std::min(bx0, d.x), by0 = std::min(by0, d.y);
     bx1 = std::max(bx1, d.x), by1 = std::max(by1, d.y);
   }
@@ -750,7 +750,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     BoundScratch::Touch t = sc.touch(y);
     if (t == BoundScratch::untested) {
       t = touches(a, g_.node(g_.target(y)).point(), from == v) ? BoundScratch::touches
-                                                                : BoundScratch::clear;
+                                                               : BoundScratch::clear;
       sc.set_touch(y, t);
     }
     return t == BoundScratch::touches;
@@ -1033,7 +1033,8 @@ void Search::best_first() {
         bool exact = false;
         const uint32_t level = pp.level;
         const uint64_t steps_before = res_.stats.simple_bound_steps;
-        const double b = simple_bound(top, RadixHeap::value_of(entry.key), kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
+        const double b = simple_bound(top, RadixHeap::value_of(entry.key),
+                                      kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
         if (stopped_) return;
         if (b == kInf) {
           // Its siblings may all be dead for the same reason: check the ancestors that were

@@ -132,8 +132,8 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
     SearchKind kind;
     uint64_t after;
   };
-  for (const Run run : {Run{SearchKind::best, 0}, Run{SearchKind::best, 32},
-                        Run{SearchKind::paper, 32}})
+  for (const Run run :
+       {Run{SearchKind::best, 0}, Run{SearchKind::best, 32}, Run{SearchKind::paper, 32}})
     for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
       const SearchKind kind = run.kind;
@@ -294,9 +294,8 @@ TEST(SearchReference, LoopBacksDoNotExplode) {
     const TangentGraph graph = TangentGraph::build(grid);
     const QueryResult r = query(graph, c.s, c.g, c.k, SearchKind::best, 50'000);
     const std::string what = std::string(c.map) + " " + cell(c.s) + " -> " + cell(c.g) +
-                             " K=" + std::to_string(c.k) + ": " +
-                             std::string(to_string(r.status)) + ", " +
-                             std::to_string(r.paths.size()) + " paths, " +
+                             " K=" + std::to_string(c.k) + ": " + std::string(to_string(r.status)) +
+                             ", " + std::to_string(r.paths.size()) + " paths, " +
                              std::to_string(r.stats.peak_partial_paths) + " partial paths";
     EXPECT_EQ(r.status, c.status) << what;
     EXPECT_EQ(r.paths.size(), c.paths) << what;

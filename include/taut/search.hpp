@@ -84,11 +84,11 @@ struct QueryStats {
   double connect_ms = 0;  ///< visibility of start and goal, reachability (and, with a length
                           ///< bound, the whole heuristic; else it advances during the search)
   double search_ms = 0;
-  uint64_t expansions = 0;        ///< partial paths taken from the queue and extended
-  size_t peak_partial_paths = 0;  ///< partial paths stored at the end (the arena only grows)
-  size_t memory_bytes = 0;        ///< what Budget::max_memory_mb counts, at the end
-  uint64_t simple_bounds = 0;        ///< simplicity-aware bounds computed (docs/search.md)
-  uint64_t simple_bound_steps = 0;   ///< edges those bounds' searches took, all together
+  uint64_t expansions = 0;          ///< partial paths taken from the queue and extended
+  size_t peak_partial_paths = 0;    ///< partial paths stored at the end (the arena only grows)
+  size_t memory_bytes = 0;          ///< what Budget::max_memory_mb counts, at the end
+  uint64_t simple_bounds = 0;       ///< simplicity-aware bounds computed (docs/search.md)
+  uint64_t simple_bound_steps = 0;  ///< edges those bounds' searches took, all together
   size_t start_neighbours = 0;
   size_t goal_neighbours = 0;
 };
