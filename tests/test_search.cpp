@@ -116,6 +116,28 @@ TEST(Search, BudgetsStopTheSearch) {
     EXPECT_LE(time.paths[i - 1].length, time.paths[i].length);
 }
 
+// The memory cap counts what the query holds (partial paths, queues, per-edge arrays): a search
+// that could not end stops near the cap, and QueryStats::memory_bytes says what it held.
+TEST(Search, TheMemoryCapIsInMegabytes) {
+  const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
+  const TangentGraph g = TangentGraph::build(grid);
+  QueryOptions opt;
+  opt.k = 100000;
+  opt.budget.time_limit_ms = 0;
+  opt.budget.max_memory_mb = 4;
+  const QueryResult r = find_paths(g, {59, 72}, {109, 214}, opt);
+  EXPECT_EQ(r.status, Status::memory_limit);
+  EXPECT_GT(r.stats.memory_bytes, size_t{4} << 20);
+  EXPECT_LT(r.stats.memory_bytes, size_t{5} << 20);  // checked every 32 expansions
+  EXPECT_GT(r.paths.size(), 100u);
+  // The defaults: the same for every front end.
+  const Budget b;
+  EXPECT_EQ(b.time_limit_ms, Budget::kDefaultTimeLimitMs);
+  EXPECT_EQ(b.max_memory_mb, Budget::kDefaultMemoryMb);
+  EXPECT_EQ(b.max_partial_paths, 0u);
+  EXPECT_EQ(QueryOptions{}.budget.time_limit_ms, Budget::kDefaultTimeLimitMs);
+}
+
 TEST(Search, AWorkspaceReusedAfterTheMemoryLimitStartsAfresh) {
   const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
   const TangentGraph g = TangentGraph::build(grid);
