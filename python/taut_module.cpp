@@ -2,10 +2,19 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "taut/errors.hpp"
 #include "taut/inflate.hpp"
@@ -125,12 +134,164 @@ py::array_t<double> points_array(const std::vector<Point>& points, const WorldFr
   return a;
 }
 
+// How often a search running for the main thread looks for a signal (Ctrl-C) and the cancel
+// object: the answer comes within this plus the search's own reaction (about a millisecond).
+constexpr auto kPollInterval = std::chrono::milliseconds(20);
+
+bool on_main_thread() {
+  static const unsigned long main_ident = [] {
+    return py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  }();
+  return PyThread_get_thread_ident() == main_ident;
+}
+
+// The end of a job run on another thread: the job raises `done` last.
+struct Completion {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  void finish() {
+    std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    cv.notify_all();
+  }
+  bool wait_for(std::chrono::milliseconds t) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, t, [&] { return done; });
+  }
+  void wait() {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait(lock, [&] { return done; });
+  }
+};
+
+// One long-lived thread that runs the main thread's searches: starting a thread per query costs
+// 60-170 us on a small VM, as much as a whole K = 10 query. Only the main thread uses it (with
+// the GIL held to claim it); it is made again in a forked child, and never destroyed (it waits,
+// detached, until the process ends).
+class Helper {
+ public:
+  static Helper* for_this_process() {
+    static Helper* helper = nullptr;
+    if (!helper || helper->pid_ != getpid()) helper = new Helper();  // the old one is gone
+    return helper;
+  }
+  bool busy = false;  // claimed by a search (the GIL guards it)
+  void run(std::function<void()> job) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = std::move(job);
+    cv_.notify_one();
+  }
+
+ private:
+  Helper() : pid_(getpid()) {
+    std::thread([this] { loop(); }).detach();
+  }
+  void loop() {
+    for (;;) {
+      std::function<void()> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return bool(job_); });
+        job = std::move(job_);
+        job_ = nullptr;
+      }
+      job();
+    }
+  }
+  pid_t pid_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::function<void()> job_;
+};
+
+// Runs the search with the GIL released. Python runs signal handlers in the main thread only,
+// and only when that thread holds the GIL, so a search for the main thread (or one with a
+// cancel object) runs on a helper thread while the calling thread waits for it, taking the GIL
+// every kPollInterval to run PyErr_CheckSignals() and look at cancel.is_set(). A signal whose
+// handler raises (KeyboardInterrupt for Ctrl-C) cancels the search and is raised here; a set
+// cancel object cancels it and the result has status "cancelled". Elsewhere (another Python
+// thread, no cancel object) no signal can arrive and the search runs in the calling thread.
+QueryResult run_search(const TangentGraph& graph, Cell s, Cell t, QueryOptions q,
+                       const py::object& cancel) {
+  const bool main = on_main_thread();
+  if (cancel.is_none() && !main) {
+    py::gil_scoped_release release;
+    return find_paths(graph, s, t, q);
+  }
+  py::object is_set;
+  if (!cancel.is_none()) is_set = cancel.attr("is_set");  // AttributeError before any search
+  std::atomic<bool> stop{false};
+  q.budget.cancel = &stop;
+  QueryResult result;
+  std::exception_ptr failure;
+  Completion completion;
+  const auto job = [&] {
+    try {
+      result = find_paths(graph, s, t, q);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    completion.finish();
+  };
+  // A signal handler that searches again while the helper is busy gets a thread of its own.
+  Helper* helper = main ? Helper::for_this_process() : nullptr;
+  std::thread own;
+  if (helper && !helper->busy) {
+    helper->busy = true;
+    helper->run(job);
+  } else {
+    helper = nullptr;
+    own = std::thread(job);
+  }
+  // The search never takes the GIL, so waiting for it with the GIL held cannot deadlock; once
+  // `stop` is raised it returns within about a millisecond.
+  const auto finish = [&] {
+    stop = true;
+    completion.wait();
+    if (own.joinable()) own.join();
+    if (helper) helper->busy = false;
+  };
+  for (;;) {
+    bool done = false;
+    {
+      py::gil_scoped_release release;
+      done = completion.wait_for(kPollInterval);
+    }
+    if (done) break;
+    if (PyErr_CheckSignals() != 0) {
+      finish();
+      throw py::error_already_set();
+    }
+    if (is_set) {
+      bool set = false;
+      try {
+        set = py::bool_(is_set());
+      } catch (...) {
+        finish();
+        throw;
+      }
+      if (set) stop = true;  // the search returns with Status::cancelled
+    }
+  }
+  finish();
+  if (failure) std::rethrow_exception(failure);
+  return result;
+}
+
 PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal, int k,
-              const std::string& search, double time_limit_ms) {
+              const std::string& search, double time_limit_ms, long long max_memory_mb,
+              const py::object& cancel) {
   if (k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(k));
   if (search != "best" && search != "paper")
     throw py::value_error("search must be 'best' or 'paper', got '" + search + "'");
   if (!(time_limit_ms >= 0)) throw py::value_error("time_limit_ms must be 0 (none) or positive");
+  if (max_memory_mb < 0)
+    throw py::value_error("max_memory_mb must be 0 (none) or positive, got " +
+                          std::to_string(max_memory_mb));
+  if (max_memory_mb > (1LL << 24))
+    throw py::value_error("max_memory_mb must be at most 16777216 (16 TiB), got " +
+                          std::to_string(max_memory_mb));
   const Grid& grid = g.graph->grid();
   const Cell s = cell_arg(start, "start", grid);
   const Cell t = cell_arg(goal, "goal", grid);
@@ -138,11 +299,8 @@ PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal,
   q.k = k;
   q.search = parse_search_kind(search);
   q.budget.time_limit_ms = time_limit_ms;
-  QueryResult r;
-  {
-    py::gil_scoped_release release;
-    r = find_paths(*g.graph, s, t, q);
-  }
+  q.budget.max_memory_mb = size_t(max_memory_mb);
+  const QueryResult r = run_search(*g.graph, s, t, q, cancel);
   PyResult out;
   out.status = std::string(to_string(r.status));
   out.reachable = r.reachable;
@@ -159,6 +317,7 @@ PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal,
   out.stats["search_ms"] = r.stats.search_ms;
   out.stats["expansions"] = r.stats.expansions;
   out.stats["peak_partial_paths"] = r.stats.peak_partial_paths;
+  out.stats["memory_bytes"] = r.stats.memory_bytes;
   return out;
 }
 
@@ -312,9 +471,16 @@ PYBIND11_MODULE(taut, m) {
           py::arg("path"), "Writes the graph file (load it with taut.load_graph)")
       .def("find_paths", &find, py::arg("start"), py::arg("goal"), py::arg("k") = 10,
            py::arg("search") = "best", py::arg("time_limit_ms") = taut::Budget::kDefaultTimeLimitMs,
+           py::kw_only(), py::arg("max_memory_mb") = (long long)taut::Budget::kDefaultMemoryMb,
+           py::arg("cancel") = py::none(),
            "Up to k paths from the centre of cell start=(x, y) to that of goal, each in its own\n"
            "homotopy class. search='best': the k shortest classes in order; 'paper': the\n"
-           "paper's search. The GIL is released while searching.")
+           "paper's search. time_limit_ms (default 10000) and max_memory_mb (default 1024;\n"
+           "0: none) bound the query (taut::Budget); the paths found by then are returned with\n"
+           "status 'time_limit' or 'memory_limit'. cancel: an object with is_set() (a\n"
+           "threading.Event), looked at every 20 ms; once set, the search stops with status\n"
+           "'cancelled'. Ctrl-C (any signal whose handler raises) interrupts a search run\n"
+           "from the main thread within about 20 ms. The GIL is released while searching.")
       .def("__repr__", [](const PyGraph& g) {
         return "<taut.Graph " + std::to_string(g.graph->node_count()) + " nodes, " +
                std::to_string(g.graph->edge_count()) + " edges>";

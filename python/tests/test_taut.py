@@ -1,8 +1,10 @@
 """test_taut.py: the Python module gives the command line's answers; bad arguments raise."""
 import json
 import os
+import signal
 import subprocess
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -167,6 +169,9 @@ def test_world_frame_of_array_maps():
     (lambda g: g.find_paths((5, 5), (6, 8), k=0), ValueError, "k must be at least 1"),
     (lambda g: g.find_paths((5, 5), (6, 8), search="fast"), ValueError, "'best' or 'paper'"),
     (lambda g: g.find_paths((5, 5), (6, 8), time_limit_ms=-1), ValueError, "time_limit_ms"),
+    (lambda g: g.find_paths((5, 5), (6, 8), max_memory_mb=-1), ValueError, "max_memory_mb"),
+    (lambda g: g.find_paths((5, 5), (6, 8), max_memory_mb=1 << 30), ValueError, "max_memory_mb"),
+    (lambda g: g.find_paths((5, 5), (6, 8), cancel=3), AttributeError, "is_set"),
 ])
 def test_bad_query_arguments_raise(office, call, error, message):
     _, graph = office
@@ -257,3 +262,81 @@ def test_cli_check_verifies_answers_on_the_inflated_ros_map(tmp_path):
     assert ok.returncode == 0 and "ok, 6 paths" in ok.stdout, ok.stdout + ok.stderr
     # On the map without clearance the corners are other corners: the check fails.
     assert run_cli("check", OFFICE, answer).returncode == 1
+
+
+# A query on Berlin_1_256 that runs for seconds: a million classes, in under 100 MB a second.
+SLOW = dict(start=(59, 72), goal=(109, 214), k=1_000_000)
+
+
+def test_slow_query_really_is_slow(berlin):
+    _, graph = berlin
+    # The interrupt tests below need a search that would run for more than a second.
+    r = graph.find_paths(**SLOW, time_limit_ms=1000)
+    assert r.status == "time_limit"
+    assert len(r.paths) > 1000
+
+
+def test_ctrl_c_interrupts_a_running_search(berlin):
+    _, graph = berlin
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.3, interrupt)
+    try:
+        t0 = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            graph.find_paths(**SLOW, time_limit_ms=20000)
+        raised = time.perf_counter()
+    finally:
+        timer.cancel()
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
+    assert sent, "the search ended before the signal was sent"
+    delay_ms = (raised - sent[0]) * 1000
+    print("KeyboardInterrupt %.1f ms after SIGINT (search started %.0f ms before it)"
+          % (delay_ms, (sent[0] - t0) * 1000))
+    assert delay_ms < 1000
+    # The module still works afterwards (the helper thread is free again).
+    assert graph.find_paths((59, 72), (109, 214), k=3).status == "k_reached"
+
+
+def test_a_cancel_event_stops_the_search(berlin):
+    _, graph = berlin
+    cancel = threading.Event()
+    timer = threading.Timer(0.2, cancel.set)
+    t0 = time.perf_counter()
+    timer.start()
+    r = graph.find_paths(**SLOW, time_limit_ms=20000, cancel=cancel)
+    elapsed = time.perf_counter() - t0
+    timer.join()
+    assert r.status == "cancelled"
+    assert r.paths, "the paths found before the cancel are returned"
+    assert elapsed < 1.2
+    # From another thread too (where no signal can arrive, only the event).
+    out = []
+    cancel2 = threading.Event()
+    cancel2.set()
+    worker = threading.Thread(target=lambda: out.append(
+        graph.find_paths(**SLOW, time_limit_ms=20000, cancel=cancel2)))
+    worker.start()
+    worker.join(10)
+    assert out and out[0].status == "cancelled"
+    # An event that is never set changes nothing.
+    never = threading.Event()
+    assert graph.find_paths((59, 72), (109, 214), k=5, cancel=never).status == "k_reached"
+
+
+def test_memory_budget(berlin):
+    _, graph = berlin
+    r = graph.find_paths(**SLOW, time_limit_ms=20000, max_memory_mb=8)
+    assert r.status == "memory_limit"
+    assert 8 << 20 < r.stats["memory_bytes"] < 9 << 20
+    assert r.paths
+    small = graph.find_paths((59, 72), (109, 214), k=10)
+    assert 0 < small.stats["memory_bytes"] < 8 << 20
+    assert graph.find_paths((59, 72), (109, 214), k=10, max_memory_mb=0).status == "k_reached"
