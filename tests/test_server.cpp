@@ -143,6 +143,13 @@ class Raw {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
   }
+  // Closes with a reset (RST) instead of a FIN, as a client killed or aborting mid-way may.
+  void reset() {
+    if (fd_ < 0) return;
+    const linger l{1, 0};
+    ::setsockopt(fd_, SOL_SOCKET, SO_LINGER, &l, sizeof l);
+    close();
+  }
 
  private:
   int fd_ = -1;
@@ -771,6 +778,38 @@ TEST(Server, AnAbandonedSearchIsCancelled) {
   EXPECT_TRUE(wait_for([&] { return run.server().stats().running == 0; }, 2000));
   EXPECT_EQ(run.server().stats().abandoned, 1u);
   std::printf("abandoned search cancelled %.1f ms after its client closed\n", ms_since(t0));
+}
+
+// What the viewer's Cancel button does: fetch() aborted with an AbortController drops the
+// request's connection (a FIN, or a reset), with the browser's headers. Each way, the search is
+// cancelled at once, and the server goes on answering.
+TEST(Server, AnAbortedFetchCancelsItsSearch) {
+  io::ServeLimits limits;
+  limits.max_time_limit_ms = 600'000;
+  Running run(pillars(), "pillars.map", limits);
+  const std::string browser =
+      "Origin: http://127.0.0.1\r\nSec-Fetch-Site: same-origin\r\nSec-Fetch-Mode: cors\r\n";
+  for (const bool rst : {false, true}) {
+    const size_t before = run.server().stats().abandoned;
+    Raw r(run.port());
+    ASSERT_TRUE(r.send(get_request(kSlowQuery, browser)));
+    ASSERT_TRUE(wait_for([&] { return run.server().stats().running == 1; }, 3000));
+    const auto t0 = Clock::now();
+    if (rst)
+      r.reset();
+    else
+      r.close();
+    EXPECT_TRUE(wait_for([&] { return run.server().stats().running == 0; }, 2000));
+    const double ms = ms_since(t0);
+    EXPECT_LT(ms, 1000);
+    EXPECT_EQ(run.server().stats().abandoned, before + 1);
+    std::printf("a search whose client %s was cancelled %.1f ms later\n",
+                rst ? "reset its connection" : "closed its connection", ms);
+  }
+  auto c = run.client();
+  const auto res = c.Get(kCheapQuery);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
 }
 
 TEST(Server, TheQueueIsBounded) {

@@ -22,6 +22,8 @@
     graphPath: null,    // Path2D of its segments, in cell units
     showGraph: false,
     seq: 0,             // answers to older requests are dropped
+    controller: null,   // AbortController of the request in flight
+    ticker: 0,          // interval showing its elapsed time
   };
 
   // The colour of a rank, as the SVG writer draws it (src/io/svg.cpp, path_colour).
@@ -336,6 +338,10 @@
       state.start = c;
       state.goal = null;
       state.next = 'goal';
+      if (state.controller) state.controller.abort();  // the old query's answer is not wanted
+      state.controller = null;
+      ++state.seq;
+      stopProgress();
       clearAnswer();
       showStatus('Now click the goal.', false);
     } else {
@@ -374,25 +380,60 @@
     return p.toString();
   }
 
+  // While a request runs: a spinner, "Searching… N ms" and the Cancel button. Aborting the
+  // fetch closes its connection, and the server cancels a search whose client went away.
+  function startProgress(t0) {
+    stopProgress();
+    $('spinner').hidden = false;
+    $('cancel').disabled = false;
+    const tick = () => showStatus(`Searching… ${Math.round(performance.now() - t0)} ms`, false);
+    tick();
+    state.ticker = setInterval(tick, 100);
+  }
+
+  function stopProgress() {
+    clearInterval(state.ticker);
+    state.ticker = 0;
+    $('spinner').hidden = true;
+    $('cancel').disabled = true;
+  }
+
+  function cancelQuery() {
+    if (!state.controller) return;
+    state.controller.abort();  // runQuery's fetch rejects with an AbortError and says so
+  }
+
   async function runQuery() {
     clearTimeout(kTimer);  // this query reads the current K: a pending K change is served
     if (!state.start || !state.goal) return;
+    if (state.controller) state.controller.abort();  // a newer query replaces it
     const seq = ++state.seq;
     const query = queryString();
+    const controller = new AbortController();
+    state.controller = controller;
     document.body.dataset.query = 'loading';
-    showStatus('Searching…', false);
     const t0 = performance.now();
+    startProgress(t0);
     let res, text;
     try {
-      res = await fetch(`/api/paths?${query}`);
+      res = await fetch(`/api/paths?${query}`, { signal: controller.signal });
       text = await res.text();
     } catch (err) {
       if (seq !== state.seq) return;
+      state.controller = null;
+      stopProgress();
+      if (err.name === 'AbortError') {
+        document.body.dataset.query = 'cancelled';
+        showStatus(`Cancelled after ${Math.round(performance.now() - t0)} ms.`, false);
+        return;
+      }
       document.body.dataset.query = 'error';
       showStatus(`The server did not answer (${err.message}).`, true);
       return;
     }
     if (seq !== state.seq) return;
+    state.controller = null;
+    stopProgress();
     const roundTrip = performance.now() - t0;
     let body;
     try {
@@ -535,6 +576,8 @@
   $('max-turn').addEventListener('change', runQuery);
   $('max-ratio').addEventListener('change', runQuery);
   $('show-graph').addEventListener('change', toggleGraph);
+  $('cancel').addEventListener('click', cancelQuery);
+  window.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') cancelQuery(); });
   window.addEventListener('resize', () => { resizeCanvas(); draw(); });
 
   // For tests and the console: where a cell's centre is on the page.

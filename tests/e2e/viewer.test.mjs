@@ -157,6 +157,30 @@ async function main() {
       console.log(`wrote ${args.screenshot}`);
     }
 
+    // While a search runs: a spinner, the elapsed time and an enabled Cancel button, which
+    // aborts the request (the server cancels a search whose client went away: test_server's
+    // AnAbortedFetchCancelsItsSearch). The request is held by the test, so the search cannot
+    // end before the checks.
+    check(await page.isDisabled('#cancel'), 'Cancel is disabled while no search runs');
+    let held = null;
+    await page.route('**/api/paths?*', (route) => { held = route; });
+    await page.selectOption('#search', 'paper');
+    await page.waitForSelector('body[data-query="loading"]', { timeout: 10000 });
+    await page.waitForFunction(() => /Searching… \d+ ms/.test(document.getElementById('status').textContent) &&
+        Number(document.getElementById('status').textContent.match(/\d+/)[0]) >= 200, null, { timeout: 10000 });
+    check(await page.isEnabled('#cancel'), `Cancel is enabled while searching: "${await page.textContent('#status')}"`);
+    check(await page.isVisible('#spinner'), 'a spinner shows while searching');
+    await page.click('#cancel');
+    await page.waitForSelector('body[data-query="cancelled"]', { timeout: 10000 });
+    const cancelled = await page.textContent('#status');
+    check(/Cancelled after \d+ ms/.test(cancelled) && await page.isDisabled('#cancel') &&
+          !(await page.isVisible('#spinner')), `Cancel aborts the request: "${cancelled}"`);
+    check(held !== null, 'the request had reached the network layer');
+    await page.unroute('**/api/paths?*');
+    await page.selectOption('#search', 'best');
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    check(/K paths found/.test(await page.textContent('#status')), 'the next query is answered after a cancel');
+
     await page.check('#show-graph');
     await page.waitForFunction(() => /edges/.test(document.getElementById('graph-note').textContent), null, { timeout: 30000 });
     check(true, `the tangent graph toggle draws the graph ${await page.textContent('#graph-note')}`);
