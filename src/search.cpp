@@ -61,6 +61,8 @@ constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
+// PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
+constexpr uint32_t kMaxDepth = (1u << 24) - 1;
 
 // A partial path is a leaf of a prefix tree: its last vertex and a link to its parent.
 struct PartialPath {
@@ -407,18 +409,19 @@ class Search {
   // with skip_last?
   bool touches_path(uint32_t id, Point a, Point b, bool skip_last) const;
   // Does the cheapest taut continuation of partial path id (its in-edge settled), followed along
-  // the backward search's choices, touch the path? When it does not, f = g + h is attained by a
-  // simple path and the bound below cannot raise it.
+  // the backward search's choices, touch the path? When it does not, that continuation avoids
+  // the path and the bound below could not raise f: none is computed.
   bool continuation_touches(uint32_t id) const;
   // Does partial path id continue its parent's witness (the first edge of it), with the rest not
   // touching its last segment and no longer than `key`? Then that rest is its own witness: its
   // bound is exact at key without a search.
   bool inherits_witness(uint32_t id, uint64_t key);
   // A lower bound on the length of every simple completion of partial path id (arrived at a node
-  // along a settled edge): the shortest taut continuation none of whose segments touches the
-  // path (docs/search.md), by an A* over directed edges with the exact h. Stops with the exact
-  // value (exact = true) when it reaches the goal, with kInf when nothing is left (no simple
-  // completion exists), or after `budget` expansions with the smallest key left.
+  // along a settled edge, or a start segment): with the shortest taut continuation none of whose
+  // segments touches the path (docs/search.md), by an A* over directed edges with h as its
+  // estimate. Returns that length (exact = true) when it reaches the goal, kInf when nothing is
+  // left (no simple completion exists), or, once it has taken `budget` edges, the first key
+  // taken above `floor` (a raised lower bound).
   double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
   // Has the budget run out (Budget)? The clock is read and the memory counted every 32 calls
   // (a few hundred partial paths, tens of kilobytes, can come between two counts).
@@ -485,8 +488,7 @@ class Search {
   bool sees_directly_ = false;
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
-  uint64_t expansions_at_path_ = 0;
-
+  uint64_t expansions_at_path_ = 0;  // expansions when the last complete path was taken
   uint32_t ticks_ = 0;  // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
   const size_t arena_cap_ = std::min<size_t>(
@@ -930,6 +932,11 @@ bool Search::stop_slow() {
 
 template <bool kConstrained, class Emit>
 void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
+  if (ws_.arena[id].depth >= kMaxDepth) {
+    res_.status = Status::memory_limit;
+    stopped_ = true;
+    return;
+  }
   ++res_.stats.expansions;
   set_box(id);
   const PartialPath pp = ws_.arena[id];
