@@ -51,8 +51,9 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // PartialPath::level beyond the budget levels: the simplicity-aware bound is exact; the path has
-// no simple completion; it was checked for that after its expansion and has one.
-constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253;
+// no simple completion; it was checked for that after its expansion and has one; one of its
+// children was found dead.
+constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253, kOneDeadChild = 252;
 // Partial paths up to this depth keep the box of all their points (one box test ends a walk);
 // deeper ones the box of a Fenwick block, so a walk down a long path skips far parts.
 constexpr uint32_t kFlatDepth = 64;
@@ -489,7 +490,7 @@ class Search {
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
   uint64_t expansions_at_path_ = 0;  // expansions when the last complete path was taken
-  uint32_t ticks_ = 0;  // stop_now calls, for the clock check
+  uint32_t ticks_ = 0;               // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
   const size_t arena_cap_ = std::min<size_t>(
       opt_.budget.max_partial_paths ? opt_.budget.max_partial_paths : kGoal - 1, kGoal - 1);
@@ -1044,11 +1045,19 @@ void Search::best_first() {
                                       kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
         if (stopped_) return;
         if (b == kInf) {
-          // Its siblings may all be dead for the same reason: check the ancestors that were
-          // expanded without a bound, each once, with a budget of twice what this proof took,
-          // and mark the dead ones.
+          // Its siblings may all be dead for the same reason: once two of them are, check the
+          // ancestors that were expanded without a bound, each once, with a budget of twice
+          // what this proof took, and mark the dead ones.
+          if (pp.parent == kNone) continue;
+          PartialPath& parent = ws_.arena[pp.parent];
+          if (parent.level == 0) {
+            parent.level = kOneDeadChild;
+            continue;
+          }
+          if (parent.level != kOneDeadChild) continue;
           const uint64_t budget = 2 * (res_.stats.simple_bound_steps - steps_before) + kBoundBudget;
-          for (uint32_t up = pp.parent; up != kNone && ws_.arena[up].level == 0;
+          for (uint32_t up = pp.parent;
+               up != kNone && (ws_.arena[up].level == 0 || ws_.arena[up].level == kOneDeadChild);
                up = ws_.arena[up].parent) {
             bool up_exact = false;
             const bool dead = simple_bound(up, -1, budget, up_exact) == kInf;
@@ -1060,7 +1069,7 @@ void Search::best_first() {
         }
         const uint64_t key = RadixHeap::key_of(b);
         if (key > entry.key) {
-          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kChecked - 1);
+          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
           open.push(key, top);
           continue;
         }
