@@ -794,17 +794,22 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   back.clear();
   size_t seeds = 0, head = 0;
   bool backward = true;  // false once it reached v
+  // Marks node n reached; true when it is v (the search back is then over).
+  auto reach = [&](NodeId n) {
+    if (n == v) {
+      backward = false;
+      return true;
+    }
+    seen[n] = stamp;
+    back.push_back(n);
+    return false;
+  };
   auto back_step = [&] {
     // Returns false when the goal's side is exhausted without meeting v.
     while (seeds < ws_.goal_nodes.size()) {
       const NodeId b = ws_.goal_nodes[seeds++];
       if (seen[b] == stamp || touches(g_.node(b).point(), t_, b == v)) continue;
-      if (b == v) {
-        backward = false;
-        return true;
-      }
-      seen[b] = stamp;
-      back.push_back(b);
+      reach(b);
       return true;
     }
     if (head == back.size()) return false;
@@ -812,12 +817,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     for (EdgeId z = g_.first_edge(a); z < g_.end_edge(a); ++z) {
       const NodeId c = g_.target(z);
       if (seen[c] == stamp || blocked(g_.reverse(z), c, g_.node(c).point())) continue;
-      if (c == v) {
-        backward = false;
-        return true;
-      }
-      seen[c] = stamp;
-      back.push_back(c);
+      if (reach(c)) return true;
     }
     return true;
   };
