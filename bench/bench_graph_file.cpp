@@ -1,5 +1,5 @@
 // bench_graph_file.cpp: loading a saved tangent graph against building it (Google Benchmark).
-// The graph file must load at least 5x faster than TangentGraph::build (issue 2): each load/ row
+// The graph file must load at least 5x faster than TangentGraph::build: each load/ row
 // reports build_ms (single thread), load_ms (from the file, page cache warm) and their ratio.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// test_constraints.cpp: the extra constraints (issue 7) against the exhaustive enumeration
+// test_constraints.cpp: the extra constraints against the exhaustive enumeration
 // filtered by the same rules, written here independently of the search's own tests.
 #include <gtest/gtest.h>
 
