@@ -490,6 +490,7 @@ class Search {
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
   uint64_t expansions_at_path_ = 0;  // expansions when the last complete path was taken
+  uint64_t bound_after_ = 0;         // simple_bound_after, or 0 when the start sees the goal
   uint32_t ticks_ = 0;               // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
   const size_t arena_cap_ = std::min<size_t>(
@@ -531,6 +532,7 @@ void Search::connect() {
   collect(t_, ws_.goal_nodes);
   for (NodeId v : ws_.goal_nodes) ws_.sees_goal[v] = 1;
   sees_directly_ = g_.line_of_sight().legal(s_, t_);
+  bound_after_ = sees_directly_ ? 0 : opt_.simple_bound_after;
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 
@@ -1025,12 +1027,12 @@ void Search::best_first() {
       ws_.arena[top].level = kDead;  // so are its children still queued
       continue;
     }
-    // A search that follows one long path takes about as many expansions as the path has
-    // segments: beyond kFlatDepth, the bound is tried only after twice that.
+    // When the start sees the goal, every class but the straight one loops back: the bound is
+    // tried from the first expansion. A search that follows one long path takes about as many
+    // expansions as the path has segments: beyond kFlatDepth, the bound waits twice that more.
     if (pp.in_edge != kNone && pp.level != kExact &&
         res_.stats.expansions - expansions_at_path_ >=
-            opt_.simple_bound_after +
-                (opt_.simple_bound_after && pp.depth > kFlatDepth ? 2 * uint64_t{pp.depth} : 0)) {
+            bound_after_ + (bound_after_ && pp.depth > kFlatDepth ? 2 * uint64_t{pp.depth} : 0)) {
       // h ignores simplicity. When the cheapest continuation touches the path, raise f to the
       // simplicity-aware bound (in budgets growing 4x a try) and queue the path again, or drop it
       // when no simple completion exists; its subtree is not made until then.
