@@ -91,7 +91,7 @@ std::string compare_prefix(const std::vector<Path>& got, const std::vector<Path>
 }
 
 QueryResult query(const TangentGraph& g, Cell s, Cell t, int k, SearchKind kind,
-                  size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 32) {
+                  size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 64) {
   QueryOptions o;
   o.k = k;
   o.search = kind;
@@ -133,7 +133,7 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
     uint64_t after;
   };
   for (const Run run :
-       {Run{SearchKind::best, 0}, Run{SearchKind::best, 32}, Run{SearchKind::paper, 32}})
+       {Run{SearchKind::best, 0}, Run{SearchKind::best, 64}, Run{SearchKind::paper, 64}})
     for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
       const SearchKind kind = run.kind;

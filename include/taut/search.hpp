@@ -75,7 +75,7 @@ struct QueryOptions {
   /// best: the simplicity-aware bound (docs/search.md) is tried on partial paths taken after
   /// this many expansions without a new path (from the first one when the start sees the goal);
   /// 0 tries it on every one. A tuning knob: the answer is the same for every value.
-  uint64_t simple_bound_after = 32;
+  uint64_t simple_bound_after = 64;
   Constraints constraints;
 };
 
