@@ -221,18 +221,15 @@ double turn_cosine(Point a, Point b, Point c) {
 
 }  // namespace
 
-// The heuristic's values per directed edge, stamped with the query that wrote them, so a query
-// neither clears nor touches the entries it does not use: the array is allocated zeroed by the
-// system (calloc: pages are mapped when first written) and reused by later queries.
-class EdgeValues {
+// Per-edge entries allocated zeroed by the system (calloc: pages are mapped when first written),
+// grown only and reused by later queries, with a stamp that each entry compares with its own to
+// tell whether the current use wrote it: starting a use neither clears nor touches the entries it
+// does not use. Stamps run 1 .. kStamps - 1; when they wrap the array is cleared once.
+template <class Entry>
+class StampedArray {
  public:
-  struct Entry {
-    double h;            // valid when seen == the current stamp
-    uint32_t seen : 31;  // stamp of the query that set h
-    uint32_t done : 1;   // and that query settled the edge
-    uint32_t via;        // the successor edge that gave h (kGoal: finishing at the goal)
-  };
-  // Starts a query over `n` edges: every value unset, nothing settled.
+  static constexpr uint32_t kStamps = 1u << 31;
+  // Starts a use over `n` entries.
   void reset(size_t n) {
     if (n > size_) {
       std::free(data_);
@@ -242,77 +239,76 @@ class EdgeValues {
       size_ = n;
       stamp_ = 0;
     }
-    if (++stamp_ == kStamps) {  // the stamp wrapped: clear once, start again
+    if (++stamp_ == kStamps) {
       std::memset(static_cast<void*>(data_), 0, size_ * sizeof(Entry));
       stamp_ = 1;
     }
   }
-  double h(size_t e) const { return data_[e].seen == stamp_ ? data_[e].h : kInf; }
-  uint32_t via(size_t e) const { return data_[e].via; }
+  uint32_t stamp() const { return stamp_; }
+  Entry& operator[](size_t e) { return data_[e]; }
+  const Entry& operator[](size_t e) const { return data_[e]; }
   size_t bytes() const { return size_ * sizeof(Entry); }
-  bool settled(size_t e) const { return data_[e].seen == stamp_ && data_[e].done; }
-  void set(size_t e, double h, uint32_t via) {
-    Entry& x = data_[e];
-    if (x.seen != stamp_) x.done = 0;
-    x.h = h;
-    x.seen = stamp_ & (kStamps - 1);
-    x.via = via;
-  }
-  void settle(size_t e) { data_[e].done = 1; }
-  EdgeValues() = default;
-  EdgeValues(const EdgeValues&) = delete;
-  EdgeValues& operator=(const EdgeValues&) = delete;
-  ~EdgeValues() { std::free(data_); }
+  StampedArray() = default;
+  StampedArray(const StampedArray&) = delete;
+  StampedArray& operator=(const StampedArray&) = delete;
+  ~StampedArray() { std::free(data_); }
 
  private:
-  static constexpr uint32_t kStamps = 1u << 31;
   Entry* data_ = nullptr;
   size_t size_ = 0;
   uint32_t stamp_ = 0;
 };
 
+// The heuristic's values per directed edge, stamped with the query that wrote them.
+class EdgeValues {
+ public:
+  struct Entry {
+    double h;            // valid when seen == the current stamp
+    uint32_t seen : 31;  // stamp of the query that set h
+    uint32_t done : 1;   // and that query settled the edge
+    uint32_t via;        // the successor edge that gave h (kGoal: finishing at the goal)
+  };
+  // Starts a query over `n` edges: every value unset, nothing settled.
+  void reset(size_t n) { a_.reset(n); }
+  double h(size_t e) const { return a_[e].seen == a_.stamp() ? a_[e].h : kInf; }
+  uint32_t via(size_t e) const { return a_[e].via; }
+  size_t bytes() const { return a_.bytes(); }
+  bool settled(size_t e) const { return a_[e].seen == a_.stamp() && a_[e].done; }
+  void set(size_t e, double h, uint32_t via) {
+    Entry& x = a_[e];
+    if (x.seen != a_.stamp()) x.done = 0;
+    x.h = h;
+    x.seen = a_.stamp();
+    x.via = via;
+  }
+  void settle(size_t e) { a_[e].done = 1; }
+
+ private:
+  StampedArray<Entry> a_;
+};
+
 // Per directed edge, for one simplicity-aware bound at a time (Search::simple_bound): the best
-// cost found and whether the edge's segment touches the path being bounded. Stamped like
-// EdgeValues: starting a bound touches nothing.
+// cost found and whether the edge's segment touches the path being bounded, stamped with the
+// bound that wrote them.
 class BoundScratch {
  public:
   enum Touch : uint8_t { untested = 0, clear = 1, touches = 2 };
   // Starts a bound over `n` directed edges.
-  void reset(size_t n) {
-    if (n > size_) {
-      std::free(data_);
-      size_ = 0;
-      data_ = static_cast<Slot*>(std::calloc(n, sizeof(Slot)));
-      if (!data_) throw std::bad_alloc();
-      size_ = n;
-      stamp_ = 0;
-    }
-    if (++stamp_ == 0) {
-      std::memset(static_cast<void*>(data_), 0, size_ * sizeof(Slot));
-      stamp_ = 1;
-    }
-  }
-  double cost(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].cost : kInf; }
-  size_t bytes() const { return size_ * sizeof(Slot); }
-  uint32_t pred(size_t e) const { return data_[e].pred; }  // valid where cost is
-  Touch touch(size_t e) const { return data_[e].stamp == stamp_ ? data_[e].touch : untested; }
-  void set_touch(size_t e, Touch t) {
-    fresh(e);
-    data_[e].touch = t;
-  }
+  void reset(size_t n) { a_.reset(n); }
+  double cost(size_t e) const { return mine(e) ? a_[e].cost : kInf; }
+  size_t bytes() const { return a_.bytes(); }
+  uint32_t pred(size_t e) const { return a_[e].pred; }  // valid where cost is
+  Touch touch(size_t e) const { return mine(e) ? a_[e].touch : untested; }
+  void set_touch(size_t e, Touch t) { fresh(e).touch = t; }
   void set_cost(size_t e, double c, uint32_t pred) {
-    fresh(e);
-    data_[e].cost = c;
-    data_[e].pred = pred;
-    data_[e].expanded = false;
+    Slot& x = fresh(e);
+    x.cost = c;
+    x.pred = pred;
+    x.expanded = false;
   }
   // Expanded at its current cost (a later, cheaper way opens it again).
-  bool expanded(size_t e) const { return data_[e].stamp == stamp_ && data_[e].expanded; }
-  void set_expanded(size_t e) { data_[e].expanded = true; }
-  BoundScratch() = default;
-  BoundScratch(const BoundScratch&) = delete;
-  BoundScratch& operator=(const BoundScratch&) = delete;
-  ~BoundScratch() { std::free(data_); }
+  bool expanded(size_t e) const { return mine(e) && a_[e].expanded; }
+  void set_expanded(size_t e) { a_[e].expanded = true; }
 
  private:
   struct Slot {
@@ -322,12 +318,12 @@ class BoundScratch {
     Touch touch;
     bool expanded;
   };
-  void fresh(size_t e) {
-    if (data_[e].stamp != stamp_) data_[e] = {kInf, stamp_, kNone, untested, false};
+  bool mine(size_t e) const { return a_[e].stamp == a_.stamp(); }
+  Slot& fresh(size_t e) {
+    if (!mine(e)) a_[e] = {kInf, a_.stamp(), kNone, untested, false};
+    return a_[e];
   }
-  Slot* data_ = nullptr;
-  size_t size_ = 0;
-  uint32_t stamp_ = 0;
+  StampedArray<Slot> a_;
 };
 
 struct Workspace::Impl {
