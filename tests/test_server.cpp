@@ -66,7 +66,6 @@ std::shared_ptr<const TangentGraph> berlin() {
   return g;
 }
 
-
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -98,30 +97,22 @@ class Raw {
   }
   // Reads until the server closes or `ms` pass; the bytes so far.
   std::string read_all(int ms) {
+    return read_until(ms, [](const std::string&) { return false; });
+  }
+  // Reads until `count` answers (counted by their status lines) arrived, or `ms` pass.
+  std::string read_answers(size_t count, int ms) {
+    return read_until(ms, [count](const std::string& out) { return answers(out) >= count; });
+  }
+  // Reads until done(bytes so far), the server closes, or `ms` pass; the bytes so far.
+  template <class Done>
+  std::string read_until(int ms, Done done) {
     std::string out;
     const auto end = Clock::now() + std::chrono::milliseconds(ms);
-    while (Clock::now() < end) {
+    while (Clock::now() < end && !done(out)) {
       pollfd p{fd_, POLLIN, 0};
       const int left = int(std::max<long long>(
           1, std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()).count()));
       if (::poll(&p, 1, left) <= 0) break;
-      char buf[65536];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) {
-        closed_ = true;
-        break;
-      }
-      out.append(buf, size_t(n));
-    }
-    return out;
-  }
-  // Reads until `count` answers (counted by their status lines) arrived, or `ms` pass.
-  std::string read_answers(size_t count, int ms) {
-    std::string out;
-    const auto end = Clock::now() + std::chrono::milliseconds(ms);
-    while (Clock::now() < end && answers(out) < count) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 20) <= 0) continue;
       char buf[65536];
       const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
       if (n <= 0) {
@@ -584,7 +575,6 @@ TEST(Server, LoopbackHosts) {
     EXPECT_FALSE(io::is_loopback_host(h)) << h;
 }
 
-
 // ---- hostile clients (all on loopback, every loop bounded in count and time) ----
 
 TEST(Server, SlowlorisIsCutByTheWholeRequestDeadline) {
@@ -748,7 +738,8 @@ TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
     if (res && res->status == 200) ++ok;
   }
   std::sort(times.begin(), times.end());
-  const size_t fast = size_t(std::count_if(times.begin(), times.end(), [](double t) { return t < 100; }));
+  const size_t fast =
+      size_t(std::count_if(times.begin(), times.end(), [](double t) { return t < 100; }));
   const auto st = run.server().stats();
   EXPECT_EQ(ok, 20);
   EXPECT_GE(fast, 10u) << "cheap queries under 100 ms, of 20 (median " << times[10] << " ms)";
@@ -760,9 +751,10 @@ TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
     if (status_of(got) == 503) ++busy503;
   }
   EXPECT_GE(busy503, 1);
-  std::printf("16 slow queries: cheap query median %.2f ms, max %.2f ms, %zu/20 under 100 ms; "
-              "%zu long searches running, %zu cut with 503\n",
-              times[10], times.back(), fast, st.running, st.busy);
+  std::printf(
+      "16 slow queries: cheap query median %.2f ms, max %.2f ms, %zu/20 under 100 ms; "
+      "%zu long searches running, %zu cut with 503\n",
+      times[10], times.back(), fast, st.running, st.busy);
 }
 
 TEST(Server, AnAbandonedSearchIsCancelled) {
@@ -850,8 +842,9 @@ TEST(Server, HeadAnswersWithoutSearching) {
   EXPECT_NE(got.find("Content-Type: application/json"), std::string::npos);
   EXPECT_EQ(got.substr(got.size() - 4), "\r\n\r\n") << "a HEAD answer has no body";
   // A bad one says why in its status only; the map's head says its length.
-  r.send("HEAD /api/paths?start=0,0 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
-         "HEAD /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  r.send(
+      "HEAD /api/paths?start=0,0 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
+      "HEAD /api/map HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   const std::string two = r.read_answers(2, 2000);
   EXPECT_EQ(Raw::answers(two), 2u);
   EXPECT_EQ(status_of(two), 400);
@@ -875,7 +868,7 @@ TEST(Server, CrossSiteRequestsAreRefused) {
   EXPECT_EQ(with({{"Origin", self}}), 200);
   EXPECT_EQ(with({{"Sec-Fetch-Site", "same-origin"}}), 200);
   EXPECT_EQ(with({{"Sec-Fetch-Site", "none"}}), 200);  // typed in the address bar
-  EXPECT_EQ(with({}), 200);                           // curl
+  EXPECT_EQ(with({}), 200);                            // curl
 }
 
 TEST(Server, LargeBodiesAreSharedAndCompressedOnce) {
@@ -926,8 +919,7 @@ TEST(Server, InvalidUtf8AndBadEscapesAreClientErrors) {
   EXPECT_NE(bad(c, "/api/paths?start=%zz").find("percent escape"), std::string::npos);
   EXPECT_NE(bad(c, "/%e").find("percent escape"), std::string::npos);
   // Valid UTF-8 that is no cell is the usual message, echoed intact.
-  EXPECT_NE(bad(c, "/api/paths?start=%C3%A9&goal=1,1").find("found '\xC3\xA9'"),
-            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=%C3%A9&goal=1,1").find("found '\xC3\xA9'"), std::string::npos);
 }
 
 TEST(Server, PipelinedRequestsAreAllAnswered) {
@@ -976,12 +968,17 @@ TEST(Server, RespondWithoutSockets) {
             io::HttpParse::State::incomplete);
   EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\n\r\n", {}, req).status, 400);  // no Host
   EXPECT_EQ(io::parse_http_request("GET / HTTP/2.0\r\n\r\n", {}, req).status, 505);
-  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n",
-                                   {}, req).status, 501);
-  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {},
-                                   req).status, 413);
-  EXPECT_EQ(io::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
-            414);
+  EXPECT_EQ(io::parse_http_request(
+                "GET / HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n", {}, req)
+                .status,
+            501);
+  EXPECT_EQ(
+      io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {}, req)
+          .status,
+      413);
+  EXPECT_EQ(
+      io::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
+      414);
 }
 
 }  // namespace
