@@ -75,7 +75,11 @@ bool legal_shallow(const Planes& pl, Point p, Point q) {
 }  // namespace
 
 bool segments_touch(Point a, Point b, Point c, Point d) {
-  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  // Most pairs tested are apart: c and d strictly on one side of line ab (or a and b of cd).
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
+  if (o1 == o2 && o1 != 0) return false;
+  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o3 == o4 && o3 != 0) return false;
   if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));

@@ -349,6 +349,43 @@ struct Workspace::Impl {
     Point c, d;
   };
   std::vector<Segment> bound_path;
+  // Which of those (at most 64) segments a box can meet, by coordinate bins: per axis, the
+  // segments whose low end's bin is at most b, and those whose high end's bin is at least b.
+  // A box's candidates are the AND of four lookups, a superset of the segments whose boxes it
+  // meets.
+  struct SegmentBins {
+    int64_t x0 = 0, y0 = 0;
+    int shift_x = 0, shift_y = 0;
+    std::array<uint64_t, 64> lo_x{}, hi_x{}, lo_y{}, hi_y{};
+    static int shift_for(int64_t span) {
+      int s = 0;
+      while ((span >> s) >= 64) ++s;
+      return s;
+    }
+    // Box x0..x1, y0..y1 of the path (every segment inside it).
+    void build(const std::vector<Segment>& segs, int64_t bx0, int64_t by0, int64_t bx1,
+               int64_t by1) {
+      x0 = bx0, y0 = by0;
+      shift_x = shift_for(bx1 - bx0), shift_y = shift_for(by1 - by0);
+      lo_x.fill(0), hi_x.fill(0), lo_y.fill(0), hi_y.fill(0);
+      for (size_t i = 0; i < segs.size(); ++i) {
+        const uint64_t bit = uint64_t{1} << i;
+        lo_x[bin_x(segs[i].x0)] |= bit, hi_x[bin_x(segs[i].x1)] |= bit;
+        lo_y[bin_y(segs[i].y0)] |= bit, hi_y[bin_y(segs[i].y1)] |= bit;
+      }
+      for (size_t b = 1; b < 64; ++b) lo_x[b] |= lo_x[b - 1], lo_y[b] |= lo_y[b - 1];
+      for (size_t b = 63; b-- > 0;) hi_x[b] |= hi_x[b + 1], hi_y[b] |= hi_y[b + 1];
+    }
+    size_t bin_x(int64_t x) const { return size_t((x - x0) >> shift_x); }
+    size_t bin_y(int64_t y) const { return size_t((y - y0) >> shift_y); }
+    // The box must meet the path's box (so its clamped ends bin inside it).
+    uint64_t candidates(int64_t qx0, int64_t qy0, int64_t qx1, int64_t qy1, int64_t bx1,
+                        int64_t by1) const {
+      return lo_x[bin_x(std::min(qx1, bx1))] & hi_x[bin_x(std::max(qx0, x0))] &
+             lo_y[bin_y(std::min(qy1, by1))] & hi_y[bin_y(std::max(qy0, y0))];
+    }
+  };
+  SegmentBins bound_bins;
   std::vector<uint32_t> jumps;  // per partial path deeper than kFlatDepth: Search::jump
   // Its reachability search back from the goal over nodes: a stamp per node and a queue.
   std::vector<uint32_t> bound_node_seen;
@@ -463,6 +500,8 @@ class Search {
   // only as far as the search asks; a lower bound until then. The paper's search uses the
   // straight-line distance.
   [[gnu::always_inline]] inline double h_of(EdgeId e, NodeId w) const;
+  // h_of of best-first (the simplicity-aware bound is best-first's only).
+  [[gnu::always_inline]] inline double best_h(EdgeId e, NodeId w) const;
   double straight_h(NodeId w) const { return map_length(g_.node(w).point(), t_); }
   double from_start(NodeId w) const { return map_length(s_, g_.node(w).point()); }
   // Runs the backward search until e (into w) is settled or its lower bound passes `need`
@@ -610,6 +649,10 @@ bool Search::advance(EdgeId e, NodeId w, double need) {
 
 double Search::h_of(EdgeId e, NodeId w) const {
   if (opt_.search != SearchKind::best) return straight_h(w);
+  return best_h(e, w);
+}
+
+double Search::best_h(EdgeId e, NodeId w) const {
   if (ws_.h.settled(e)) return ws_.h.h(e);
   // Not taken yet: at least the frontier less |start w|, and at least the straight line;
   // infinite once the search is over, or for a dead end: no taut successor and no taut turn to
@@ -731,16 +774,19 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     bx1 = std::max(bx1, d.x), by1 = std::max(by1, d.y);
   }
   // Does segment ab touch the path, its last segment excepted when ab starts at v? A long path
-  // is walked in the arena (its blocks' boxes), a short one in a local copy.
+  // is walked in the arena (its blocks' boxes), a short one in a local copy with bins.
   const bool deep = pp.depth > kFlatDepth;
+  auto& bins = ws_.bound_bins;
+  if (!deep) bins.build(segs, bx0, by0, bx1, by1);
   auto touches = [&](Point a, Point b, bool from_v) {
     if (deep) return touches_path(id, a, b, from_v);
     const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
     const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
     if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) return false;
-    const size_t n = segs.size() - size_t{from_v};
-    for (size_t i = 0; i < n; ++i) {
-      const Workspace::Impl::Segment& q = segs[i];
+    uint64_t m = bins.candidates(x0, y0, x1, y1, bx1, by1);
+    if (from_v) m &= ~(uint64_t{1} << (segs.size() - 1));
+    for (; m; m &= m - 1) {
+      const Workspace::Impl::Segment& q = segs[size_t(std::countr_zero(m))];
       if (q.x1 < x0 || q.x0 > x1 || q.y1 < y0 || q.y0 > y1) continue;
       if (segments_touch(a, b, q.c, q.d)) return true;
     }
@@ -768,7 +814,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     }
     const auto [first, end] = g_.taut_range(s_, v);
     for (EdgeId y = first; y < end; ++y) {
-      const double hy = h_of(y, g_.target(y));
+      const double hy = best_h(y, g_.target(y));
       if (hy == kInf || blocked(y, v, pv)) continue;
       sc.set_cost(y, pp.g + g_.length(y), kNone);
       open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), y);
@@ -858,10 +904,10 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       }
     }
     for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
-      const double hy = h_of(y, g_.target(y));
-      if (hy == kInf) continue;
       const double cost = cost_x + g_.length(y);
-      if (cost >= sc.cost(y) || blocked(y, b, pb)) continue;
+      if (cost >= sc.cost(y)) continue;
+      const double hy = best_h(y, g_.target(y));
+      if (hy == kInf || blocked(y, b, pb)) continue;
       sc.set_cost(y, cost, x);
       open.push(RadixHeap::key_of(cost + hy), y);
     }
