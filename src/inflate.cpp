@@ -90,31 +90,60 @@ std::vector<int64_t> squared_distance_to_blocked(const Grid& grid) {
   return result;
 }
 
-int64_t squared_radius_floor(double r) {
+namespace {
+
+// The largest integer n with r * r - n >= 0 (strict: > 0), exact: fma rounds r * r - n once,
+// which keeps its sign.
+int64_t largest_below_square(double r, bool strict) {
   if (!std::isfinite(r) || r < 0) throw std::invalid_argument("radius must be finite and >= 0");
   // Squared distances on a map never exceed 2 * kMaxSide^2 < 2^31; capping keeps n exact.
   constexpr double kCap = 1LL << 40;
   if (r * r >= kCap) return static_cast<int64_t>(kCap);
-  // fma computes r*r - n with a single rounding, which keeps its sign exact.
-  auto fits = [r](int64_t n) { return std::fma(r, r, -static_cast<double>(n)) >= 0; };
+  auto fits = [r, strict](int64_t n) {
+    const double d = std::fma(r, r, -static_cast<double>(n));
+    return strict ? d > 0 : d >= 0;
+  };
   int64_t n = static_cast<int64_t>(std::floor(r * r));
-  while (n > 0 && !fits(n)) --n;
+  while (n >= 0 && !fits(n)) --n;
   while (fits(n + 1)) ++n;
   return n;
+}
+
+}  // namespace
+
+int64_t squared_radius_floor(double r) {
+  return largest_below_square(r, false);
+}
+
+int64_t squared_radius_below(double r) {
+  return largest_below_square(r, true);
 }
 
 Grid inflate(const Grid& grid, double radius_cells) {
   if (!std::isfinite(radius_cells) || radius_cells < 0)
     throw std::invalid_argument("inflation radius must be finite and >= 0, got " +
                                 std::to_string(radius_cells));
-  return inflate_within(grid, squared_radius_floor(radius_cells));
+  return inflate_within(grid, squared_radius_below(radius_cells));
 }
 
 Grid inflate_within(const Grid& grid, int64_t limit) {
-  if (limit <= 0 || grid.blocked_count() == 0) return grid;
-  Grid out = grid;
-  const int w = grid.width();
-  distance_rows(grid, [&](int y, const int64_t* d2) {
+  if (limit < 0 || grid.blocked_count() == 0) return grid;
+  // The gap between cells c and b along an axis, max(0, |c - b| - 1), is the smallest
+  // |c - b'| over b' in {b - 1, b, b + 1}. So the squared gap from c to the nearest blocked cell
+  // is the squared centre distance from c to the nearest cell of the blocked cells grown by
+  // their eight neighbours (clipped to the map: c is inside it, so clipping b' towards b never
+  // makes it farther). Grow, then one exact centre-distance transform.
+  const int w = grid.width(), h = grid.height();
+  Grid grown = grid;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (grid.blocked(x, y))
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (grid.in_bounds(x + dx, y + dy)) grown.set_blocked(x + dx, y + dy, true);
+  Grid out = grown;
+  if (limit == 0) return out;
+  distance_rows(grown, [&](int y, const int64_t* d2) {
     for (int x = 0; x < w; ++x)
       if (d2[x] <= limit && d2[x] > 0) out.set_blocked(x, y, true);
   });

@@ -66,23 +66,29 @@ TEST(MapLoader, InflationInMetresAndCells) {
   MapLoadOptions o;
   o.inflate = 0.15;  // the office has 0.1 m cells: 1.5 cells
   const LoadedMap a = load_map(kRos + "office.yaml", o);
-  EXPECT_EQ(a.inflate_squared_cells, 2);
+  EXPECT_EQ(a.inflate_max_squared_gap, 2);  // squared gaps below 2.25
   const Grid raw = read_ros_map(kRos + "office.yaml").grid;
   EXPECT_EQ(a.blocked_before_inflation, raw.blocked_count());
+  EXPECT_EQ(a.grid_as_read(), raw);
+  const RosMap ros = read_ros_map(kRos + "office.yaml");
+  ASSERT_EQ(a.unknown.width(), raw.width());
+  for (int y = 0; y < raw.height(); ++y)
+    for (int x = 0; x < raw.width(); ++x)
+      EXPECT_EQ(a.unknown.blocked(x, y), ros.occupancy[size_t(y) * raw.width() + x] < 0);
   EXPECT_EQ(a.grid, inflate(raw, 1.5));
 
   // 0.3 m at 0.1 m per cell is exactly 3 cells although 0.3 / 0.1 = 2.9999999999999996.
   o.inflate = 0.3;
   EXPECT_LT(0.3 / 0.1, 3.0);
   const LoadedMap b = load_map(kRos + "office.yaml", o);
-  EXPECT_EQ(b.inflate_squared_cells, 9);
+  EXPECT_EQ(b.inflate_max_squared_gap, 8);  // squared gaps below 9
   EXPECT_EQ(b.grid, inflate(raw, 3));
 
   // MovingAI maps: the radius is in cells, decided exactly.
   o.inflate = 1.5;
   const std::string path = std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map";
   const LoadedMap c = load_map(path, o);
-  EXPECT_EQ(c.inflate_squared_cells, 2);
+  EXPECT_EQ(c.inflate_max_squared_gap, 2);
   EXPECT_EQ(c.grid, inflate(read_movingai_map(path), 1.5));
 
   o.inflate = -1;

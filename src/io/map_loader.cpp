@@ -44,18 +44,19 @@ std::string detect_kind(const std::string& path, const std::string& text) {
   return "";
 }
 
-// A radius in metres as a squared radius in cells (see MapLoadOptions::inflate).
+}  // namespace
+
 int64_t squared_cells_from_metres(double metres, double resolution) {
   if (!std::isfinite(metres) || metres < 0)
     throw std::invalid_argument("inflation radius must be finite and >= 0");
   const double cells = metres / resolution;
   const double sq = cells * cells;
   const double n = std::round(sq);
-  if (std::fabs(sq - n) <= 1e-9 * std::max(1.0, sq)) return static_cast<int64_t>(n);
-  return squared_radius_floor(cells);
+  // Squared gaps are integers: a gap is closer than R when its square is at most R^2 - 1.
+  if (sq < double(int64_t{1} << 40) && std::fabs(sq - n) <= 1e-9 * std::max(1.0, sq))
+    return static_cast<int64_t>(n) - 1;
+  return squared_radius_below(cells);
 }
-
-}  // namespace
 
 LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
   // The type and size are checked before anything is read, and a MovingAI map's size against
@@ -68,12 +69,17 @@ LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
   out.kind = kind;
   if (kind == "movingai") {
     out.grid = parse_movingai_map(read_movingai_text(file, head), path);
-    out.inflate_squared_cells = squared_radius_floor(options.inflate);
+    out.inflate_max_squared_gap = squared_radius_below(options.inflate);
   } else if (kind == "ros") {
     RosMap ros = read_ros_map(path, {options.unknown});
     out.grid = std::move(ros.grid);
+    out.unknown = Grid(out.grid.width(), out.grid.height());
+    for (int y = 0; y < out.grid.height(); ++y)
+      for (int x = 0; x < out.grid.width(); ++x)
+        if (ros.occupancy[static_cast<size_t>(y) * out.grid.width() + x] < 0)
+          out.unknown.set_blocked(x, y, true);
     out.frame = ros.frame;
-    out.inflate_squared_cells = squared_cells_from_metres(options.inflate, ros.frame.resolution);
+    out.inflate_max_squared_gap = squared_cells_from_metres(options.inflate, ros.frame.resolution);
   } else if (kind.empty()) {
     throw InputError(path, 0,
                      "unknown map format (expected a MovingAI .map file or a ROS map_server "
@@ -82,7 +88,10 @@ LoadedMap load_map(const std::string& path, const MapLoadOptions& options) {
     throw InputError(path, 0, "unknown map kind '" + kind + "' (expected movingai or ros)");
   }
   out.blocked_before_inflation = out.grid.blocked_count();
-  if (out.inflate_squared_cells > 0) out.grid = inflate_within(out.grid, out.inflate_squared_cells);
+  if (out.inflate_max_squared_gap >= 0) {
+    out.as_read = out.grid;
+    out.grid = inflate_within(out.grid, out.inflate_max_squared_gap);
+  }
   return out;
 }
 

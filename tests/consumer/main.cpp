@@ -19,7 +19,7 @@ int main() {
   for (const taut::Path& p : r.paths) std::printf("  length %.6f\n", p.length);
   const bool ok = graph.node_count() == 4 && r.paths.size() == 2 &&
                   r.status == taut::Status::exhausted &&
-                  taut::inflate(grid, 1).blocked_count() == 5;
+                  taut::inflate(grid, 1).blocked_count() == 9;
   std::puts(ok ? "consumer: ok" : "consumer: UNEXPECTED RESULT");
   return ok ? 0 : 1;
 }

@@ -1,6 +1,7 @@
 // taut/io/map_loader.hpp: one entry point that reads a map file of any supported kind.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -15,10 +16,12 @@ namespace taut::io {
 struct MapLoadOptions {
   /// "" detects the kind from the extension, then the content; "movingai" or "ros" forces it.
   std::string kind;
-  /// Clearance radius (taut/inflate.hpp): cells for a MovingAI map, metres for a ROS map; 0 none.
-  /// Metres become cells by dividing by the resolution; when the squared result is within a
-  /// relative 1e-9 of an integer it is taken as that integer, so that 0.15 m at 0.05 m per cell
-  /// is exactly 3 cells although neither decimal is exact in binary.
+  /// Clearance radius R (taut/inflate.hpp): cells for a MovingAI map, metres for a ROS map; 0
+  /// none. Every cell whose closed square comes closer than R to a blocked cell's is blocked, so
+  /// every point of every path is at least R from every cell blocked in the map as read. Metres
+  /// become cells by dividing by the resolution; when the squared result is within a relative
+  /// 1e-9 of an integer it is taken as that integer, so that 0.15 m at 0.05 m per cell is
+  /// exactly 3 cells although neither decimal is exact in binary.
   double inflate = 0;
   /// ROS maps: what unknown cells (-1) become on the grid.
   UnknownCells unknown = UnknownCells::blocked;
@@ -31,11 +34,24 @@ struct LoadedMap {
   std::string kind;  ///< "movingai" or "ros"
   /// ROS maps: where the map lies in the world (metres); absent for MovingAI maps.
   std::optional<WorldFrame> frame;
-  /// The inflation applied: cells whose squared centre distance to a blocked cell is at most
-  /// this were blocked (0: none).
-  int64_t inflate_squared_cells = 0;
+  /// The inflation applied: cells whose squared gap to a blocked cell (taut/inflate.hpp) is at
+  /// most this were blocked (-1: none).
+  int64_t inflate_max_squared_gap = -1;
+  /// The grid before inflation; empty (0 x 0) when there was none (then it is `grid`).
+  Grid as_read;
+  /// ROS maps: the cells map_server calls unknown (-1) as blocked bits, whatever `--unknown`
+  /// made of them; empty (0 x 0) for maps without unknown cells (MovingAI).
+  Grid unknown;
+  /// The grid before inflation (`as_read`, or `grid` when nothing was inflated).
+  const Grid& grid_as_read() const { return as_read.width() > 0 ? as_read : grid; }
   int64_t blocked_before_inflation = 0;  ///< blocked cells of the map as read
 };
+
+/// @brief A clearance radius in metres as the squared-gap bound that inflate_within takes (the
+/// largest integer below R^2, R in cells), by the rule of MapLoadOptions::inflate (divide by the
+/// resolution; a squared result within a relative 1e-9 of an integer m is m, giving m - 1); -1
+/// for 0 m. Throws std::invalid_argument when `metres` is negative or not finite.
+int64_t squared_cells_from_metres(double metres, double resolution);
 
 /// @brief Reads a map file and applies the options (inflation last). Throws InputError naming the
 /// file (and line) when it cannot be read or is malformed, or when its kind is not recognised;
