@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""paths.py: five distinct paths across a ROS office map, kept 0.15 m off the walls.
+"""paths.py: five distinct paths across a ROS office map, kept 0.1 m off the walls.
 
 Run from the repository after building:  PYTHONPATH=build/python python3 examples/paths.py
 """
@@ -15,7 +15,7 @@ path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "tests", "maps",
                                                             "office.yaml")
 
 # A ROS map_server map (YAML + PGM/PNG); inflate is in metres for ROS maps, cells otherwise.
-office = taut.load_map(path, inflate=0.15)
+office = taut.load_map(path, inflate=0.1)
 graph = taut.build_graph(office)
 print(office, graph)
 

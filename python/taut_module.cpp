@@ -1,4 +1,6 @@
-// taut_module.cpp: the Python module `taut` (pybind11): maps, graphs, queries, numpy paths.
+// taut_module.cpp: the extension `taut._taut` of the Python package `taut` (pybind11): maps,
+// graphs, queries, numpy paths. A thin layer: every rule lives in the library; what is here
+// turns Python values into the library's and checks them with messages naming the keyword.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -6,6 +8,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <climits>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -25,7 +29,45 @@
 #include "taut/world_frame.hpp"
 
 namespace py = pybind11;
+
+// Arguments that are checked here, with messages of their own, rather than converted by
+// pybind11: each is the Python object as given, under the type name that help() and the
+// signatures show (instead of `handle`).
+namespace tautpy {
+struct PointArg {  // a cell (x, y), or a point in metres with frame="world"
+  py::object obj;
+};
+struct RectsArg {  // avoid rectangles
+  py::object obj;
+};
+struct EventArg {  // cancel: anything with is_set()
+  py::object obj;
+};
+}  // namespace tautpy
+
+#define TAUT_PY_NAMED_OBJECT(Type, Name)                                         \
+  template <>                                                                    \
+  struct type_caster<Type> {                                                     \
+    PYBIND11_TYPE_CASTER(Type, const_name(Name));                                \
+    bool load(handle src, bool) {                                                \
+      value.obj = reinterpret_borrow<object>(src);                               \
+      return true;                                                               \
+    }                                                                            \
+    static handle cast(const Type& v, return_value_policy, handle) {             \
+      return v.obj.inc_ref();                                                    \
+    }                                                                            \
+  };
+namespace pybind11::detail {
+TAUT_PY_NAMED_OBJECT(tautpy::PointArg, "tuple[float, float]")
+TAUT_PY_NAMED_OBJECT(tautpy::RectsArg, "Sequence[tuple[float, float, float, float]]")
+TAUT_PY_NAMED_OBJECT(tautpy::EventArg, "threading.Event | None")
+}  // namespace pybind11::detail
+#undef TAUT_PY_NAMED_OBJECT
+
 using namespace taut;
+using tautpy::EventArg;
+using tautpy::PointArg;
+using tautpy::RectsArg;
 
 namespace {
 
@@ -42,23 +84,40 @@ struct PyGraph {
   std::shared_ptr<const PyMap> map;
 };
 
+// One path of an answer. New per-path facts of the library go here and in make_path.
 struct PyPath {
+  int rank = 0;
   py::array_t<double> waypoints;
   py::object waypoints_world;  // None without a frame
   double length = 0;
+  py::object length_world;  // metres, None without a frame
   double found_ms = 0;
 };
 
 struct PyResult {
   std::string status;
   bool reachable = true;
-  std::vector<PyPath> paths;
+  py::tuple start, goal;  // the cells searched between
+  py::list paths;         // of PyPath, made once
   py::dict stats;
 };
 
 std::string size_text(const Grid& g) {
   return std::to_string(g.width()) + "x" + std::to_string(g.height());
 }
+
+std::string cell_text(Cell c) {
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
+
+// %g of a double, as the CLI prints numbers in its messages.
+std::string num_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string repr_text(const py::handle& v) { return py::repr(v).cast<std::string>(); }
 
 std::shared_ptr<PyMap> map_from_array(const py::array& array, std::optional<double> resolution,
                                       std::optional<std::tuple<double, double, double>> origin) {
@@ -86,36 +145,209 @@ std::shared_ptr<PyMap> map_from_array(const py::array& array, std::optional<doub
   m->kind = "array";
   if (resolution || origin) {
     const double res = resolution.value_or(1.0);
-    if (!(res > 0)) throw py::value_error("taut.Map: resolution must be > 0 (metres per cell)");
+    if (!(res > 0) || !std::isfinite(res))
+      throw py::value_error("taut.Map: resolution must be finite and > 0 (metres per cell)");
     const auto [ox, oy, yaw] = origin.value_or(std::tuple<double, double, double>{0, 0, 0});
+    if (!std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(yaw))
+      throw py::value_error("taut.Map: origin must be three finite numbers (x, y, yaw)");
     m->frame = WorldFrame{res, ox, oy, yaw, int(h)};
   }
   return m;
 }
 
-// A cell given as a pair of integers, checked against the map, with messages naming it.
-Cell cell_arg(const py::handle& v, const char* what, const Grid& grid) {
-  const py::module_ np = py::module_::import("numpy");
-  bool ok = py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v) && py::len(v) == 2;
-  long long xy[2] = {0, 0};
-  for (int i = 0; ok && i < 2; ++i) {
-    const py::object e = v[py::int_(i)];
-    ok = !py::isinstance<py::bool_>(e) &&
-         (py::isinstance<py::int_>(e) || py::isinstance(e, np.attr("integer")));
-    if (ok) xy[i] = e.cast<long long>();
+// ---- pickling: a version number first, so that a later layout can still read this one ----
+
+constexpr int kPickleVersion = 1;
+
+py::object frame_state(const std::optional<WorldFrame>& f) {
+  if (!f) return py::none();
+  return py::make_tuple(f->resolution, f->origin_x, f->origin_y, f->yaw, f->height);
+}
+
+py::tuple map_state(const PyMap& p) {
+  const Grid& g = p.grid;
+  // One bit a cell, row-major, bit i of byte i / 8 (least significant first).
+  std::string bits((size_t(g.width()) * g.height() + 7) / 8, '\0');
+  size_t i = 0;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x, ++i)
+      if (g.blocked(x, y)) bits[i >> 3] = char(uint8_t(bits[i >> 3]) | (1u << (i & 7)));
+  return py::make_tuple(kPickleVersion, g.width(), g.height(), py::bytes(bits),
+                        frame_state(p.frame), p.path, p.kind, g.hash());
+}
+
+[[noreturn]] void bad_state(const char* what, const std::string& problem) {
+  throw py::value_error(std::string("cannot unpickle taut.") + what + ": " + problem);
+}
+
+std::shared_ptr<PyMap> map_from_state(const py::tuple& t) {
+  if (t.size() != 8 || t[0].cast<int>() != kPickleVersion)
+    bad_state("Map", "not a state this version of taut wrote");
+  const long long w = t[1].cast<long long>(), h = t[2].cast<long long>();
+  if (w < 1 || h < 1 || w > Grid::kMaxSide || h > Grid::kMaxSide)
+    bad_state("Map", "size " + std::to_string(w) + "x" + std::to_string(h) + " out of range");
+  const std::string bits = t[3].cast<std::string>();
+  const size_t n = size_t(w) * size_t(h);
+  if (bits.size() != (n + 7) / 8) bad_state("Map", "the cells do not match the size");
+  std::vector<uint8_t> cells(n);
+  for (size_t i = 0; i < n; ++i) cells[i] = (uint8_t(bits[i >> 3]) >> (i & 7)) & 1u;
+  auto m = std::make_shared<PyMap>();
+  m->grid = Grid::from_cells(int(w), int(h), cells);
+  if (m->grid.hash() != t[7].cast<uint64_t>()) bad_state("Map", "the cells do not match their hash");
+  if (!t[4].is_none()) {
+    const auto [res, ox, oy, yaw, fh] = t[4].cast<std::tuple<double, double, double, double, int>>();
+    if (!(res > 0) || !std::isfinite(res) || fh != h) bad_state("Map", "bad world frame");
+    m->frame = WorldFrame{res, ox, oy, yaw, fh};
   }
-  if (!ok)
-    throw py::type_error(std::string(what) +
-                         " must be a pair of integers (x, y) = (column, row), got " +
-                         py::repr(v).cast<std::string>());
-  const Cell c{xy[0] < -1 ? -1 : (xy[0] > Grid::kMaxSide ? Grid::kMaxSide : int(xy[0])),
-               xy[1] < -1 ? -1 : (xy[1] > Grid::kMaxSide ? Grid::kMaxSide : int(xy[1]))};
-  const std::string text =
-      std::string(what) + " (" + std::to_string(xy[0]) + ", " + std::to_string(xy[1]) + ")";
+  m->path = t[5].cast<std::string>();
+  m->kind = t[6].cast<std::string>();
+  return m;
+}
+
+// ---- query arguments ----
+
+bool is_integer(const py::handle& e) {
+  static const py::object np_integer = py::module_::import("numpy").attr("integer");
+  return !py::isinstance<py::bool_>(e) &&
+         (py::isinstance<py::int_>(e) || py::isinstance(e, np_integer));
+}
+
+// The n items of a sequence (not a string), or nothing.
+std::optional<std::vector<py::object>> items_of(const py::handle& v, size_t n) {
+  if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v) ||
+      py::isinstance<py::bytes>(v) || py::len(v) != n)
+    return std::nullopt;
+  std::vector<py::object> out;
+  for (size_t i = 0; i < n; ++i) out.push_back(v[py::int_(i)]);
+  return out;
+}
+
+// Whole numbers (x, y), clamped far outside any map so that the check below names them.
+std::optional<std::pair<long long, long long>> int_pair(const py::handle& v) {
+  const auto items = items_of(v, 2);
+  if (!items || !is_integer((*items)[0]) || !is_integer((*items)[1])) return std::nullopt;
+  const auto get = [](const py::object& e) {
+    // Beyond a long long (a huge Python int) is as far outside as the clamp.
+    try {
+      return e.cast<long long>();
+    } catch (const py::cast_error&) {
+      return py::int_(e) < py::int_(0) ? LLONG_MIN : LLONG_MAX;
+    }
+  };
+  return std::pair{get((*items)[0]), get((*items)[1])};
+}
+
+std::optional<std::pair<double, double>> finite_pair(const py::handle& v) {
+  const auto items = items_of(v, 2);
+  if (!items) return std::nullopt;
+  double xy[2];
+  for (int i = 0; i < 2; ++i) {
+    const py::object& e = (*items)[size_t(i)];
+    if (py::isinstance<py::bool_>(e) || !(is_integer(e) || py::isinstance<py::float_>(e) ||
+                                          py::hasattr(e, "__float__")))
+      return std::nullopt;
+    xy[i] = py::float_(e).cast<double>();
+    if (!std::isfinite(xy[i])) return std::nullopt;
+  }
+  return std::pair{xy[0], xy[1]};
+}
+
+void check_free(const Grid& grid, Cell c, const std::string& text) {
   if (!grid.in_bounds(c))
     throw py::value_error(text + " is outside the " + size_text(grid) + " map");
   if (grid.blocked(c)) throw py::value_error(text + " is a blocked cell");
+}
+
+// A query end: a cell (x, y), or with a world frame a point in metres (the cell under it, as
+// `taut paths --frame world` takes it).
+Cell end_arg(const py::handle& v, const char* what, const Grid& grid, const WorldFrame* world) {
+  if (world) {
+    const auto p = finite_pair(v);
+    if (!p)
+      throw py::type_error(std::string(what) +
+                           " must be a pair of finite numbers (x, y) in metres with "
+                           "frame='world', got " + repr_text(v));
+    const Cell c = world->to_cell(p->first, p->second);
+    const std::string where =
+        std::string(what) + " (" + num_text(p->first) + ", " + num_text(p->second) + ") m";
+    if (!grid.in_bounds(c))
+      throw py::value_error(where + " is outside the map: it would be cell " + cell_text(c) +
+                            " of a " + size_text(grid) + " map");
+    if (grid.blocked(c))
+      throw py::value_error(where + " lies in cell " + cell_text(c) + ", a blocked cell");
+    return c;
+  }
+  const auto xy = int_pair(v);
+  if (!xy)
+    throw py::type_error(std::string(what) +
+                         " must be a pair of integers (x, y) = (column, row), got " + repr_text(v));
+  const auto clamp = [](long long a) {
+    return int(a < -1 ? -1 : (a > Grid::kMaxSide ? Grid::kMaxSide : a));
+  };
+  const Cell c{clamp(xy->first), clamp(xy->second)};
+  check_free(grid, c,
+             std::string(what) + " (" + std::to_string(xy->first) + ", " +
+                 std::to_string(xy->second) + ")");
   return c;
+}
+
+// Avoid rectangles: (x0, y0, x1, y1) cells, inclusive (--avoid X0,Y0,X1,Y1), or with a world
+// frame in metres: the cells that cover it (WorldFrame::cells_covering).
+std::vector<AvoidRect> avoid_arg(const py::handle& v, const WorldFrame* world) {
+  std::vector<AvoidRect> out;
+  if (v.is_none()) return out;
+  if (!py::isinstance<py::sequence>(v) && !py::isinstance<py::array>(v))
+    throw py::type_error("avoid must be a sequence of rectangles (x0, y0, x1, y1), got " +
+                         repr_text(v));
+  if (py::isinstance<py::str>(v)) throw py::type_error("avoid must be a sequence of rectangles");
+  const size_t n = py::len(v);
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const py::object r = v[py::int_(i)];
+    const auto items = items_of(r, 4);
+    const std::string at = "avoid[" + std::to_string(i) + "] ";
+    if (world) {
+      double q[4];
+      bool ok = bool(items);
+      for (int j = 0; ok && j < 4; ++j) {
+        const py::object& e = (*items)[size_t(j)];
+        ok = !py::isinstance<py::bool_>(e) && (is_integer(e) || py::isinstance<py::float_>(e) ||
+                                               py::hasattr(e, "__float__"));
+        if (ok) q[j] = py::float_(e).cast<double>();
+        ok = ok && std::isfinite(q[j]);
+      }
+      if (!ok)
+        throw py::type_error(at + "must be four finite numbers (x0, y0, x1, y1) in metres, got " +
+                             repr_text(r));
+      if (q[0] > q[2] || q[1] > q[3])
+        throw py::value_error(at + repr_text(r) + ": x0 must not exceed x1, nor y0 exceed y1");
+      const CellBox b = world->cells_covering(q[0], q[1], q[2], q[3]);
+      if (b.empty()) continue;  // a rectangle without area covers no cell's interior
+      const AvoidRect a{b.x0, b.y0, b.x1, b.y1};
+      out.push_back(a);
+      continue;
+    }
+    long long q[4];
+    bool ok = bool(items);
+    for (int j = 0; ok && j < 4; ++j) {
+      ok = is_integer((*items)[size_t(j)]);
+      if (ok) {
+        try {
+          q[j] = (*items)[size_t(j)].cast<long long>();
+        } catch (const py::cast_error&) {
+          ok = false;
+        }
+        ok = ok && q[j] >= INT_MIN && q[j] <= INT_MAX;
+      }
+    }
+    if (!ok)
+      throw py::type_error(at + "must be four whole numbers (x0, y0, x1, y1) in cells, got " +
+                           repr_text(r));
+    if (q[0] > q[2] || q[1] > q[3])
+      throw py::value_error(at + repr_text(r) + ": x0 must not exceed x1, nor y0 exceed y1");
+    out.push_back({int(q[0]), int(q[1]), int(q[2]), int(q[3])});
+  }
+  return out;
 }
 
 py::array_t<double> points_array(const std::vector<Point>& points, const WorldFrame* frame) {
@@ -132,6 +364,17 @@ py::array_t<double> points_array(const std::vector<Point>& points, const WorldFr
     r(py::ssize_t(i), 1) = y;
   }
   return a;
+}
+
+py::object make_path(const Path& p, int rank, const WorldFrame* frame) {
+  PyPath pp;
+  pp.rank = rank;
+  pp.waypoints = points_array(p.points, nullptr);
+  pp.waypoints_world = frame ? py::object(points_array(p.points, frame)) : py::none();
+  pp.length = p.length;
+  pp.length_world = frame ? py::object(py::float_(p.length * frame->resolution)) : py::none();
+  pp.found_ms = p.found_ms;
+  return py::cast(std::move(pp));
 }
 
 // How often a search running for the main thread looks for a signal (Ctrl-C) and the cancel
@@ -279,45 +522,75 @@ QueryResult run_search(const TangentGraph& graph, Cell s, Cell t, QueryOptions q
   return result;
 }
 
-PyResult find(const PyGraph& g, const py::handle& start, const py::handle& goal, int k,
+// The answer of Graph.find_paths. Every option is checked here with the CLI's ranges (apps/
+// taut.cpp, `taut paths`), named as the keyword is.
+PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std::optional<int> k,
               const std::string& search, double time_limit_ms, long long max_memory_mb,
-              const py::object& cancel) {
-  if (k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(k));
+              long long max_partial_paths, const EventArg& cancel, std::optional<double> max_turn,
+              std::optional<double> max_length_ratio, const RectsArg& avoid,
+              const std::string& frame) {
+  if (k && *k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(*k));
   if (search != "best" && search != "paper")
     throw py::value_error("search must be 'best' or 'paper', got '" + search + "'");
-  if (!(time_limit_ms >= 0)) throw py::value_error("time_limit_ms must be 0 (none) or positive");
+  if (!(time_limit_ms >= 0))
+    throw py::value_error("time_limit_ms must be 0 (none) or a positive number of ms, got " +
+                          num_text(time_limit_ms));
   if (max_memory_mb < 0)
     throw py::value_error("max_memory_mb must be 0 (none) or positive, got " +
                           std::to_string(max_memory_mb));
   if (max_memory_mb > (1LL << 24))
     throw py::value_error("max_memory_mb must be at most 16777216 (16 TiB), got " +
                           std::to_string(max_memory_mb));
+  if (max_partial_paths < 0)
+    throw py::value_error("max_partial_paths must be 0 (none) or a positive number of partial "
+                          "paths, got " + std::to_string(max_partial_paths));
+  if (max_turn && !(*max_turn > 0 && *max_turn <= 180))
+    throw py::value_error("max_turn must be in (0, 180] degrees, got " + num_text(*max_turn));
+  if (max_length_ratio && !(*max_length_ratio >= 1))
+    throw py::value_error("max_length_ratio must be at least 1, got " +
+                          num_text(*max_length_ratio));
+  if (frame != "grid" && frame != "world")
+    throw py::value_error("frame must be 'grid' (cells) or 'world' (metres), got '" + frame + "'");
+  const WorldFrame* world_frame = g.map && g.map->frame ? &*g.map->frame : nullptr;
+  if (frame == "world" && !world_frame)
+    throw py::value_error(
+        "frame='world' needs a map with a world frame (a ROS map_server .yaml, or "
+        "taut.Map(array, resolution=...)); this is a" +
+        std::string(g.map && g.map->kind == "array" ? "n " : " ") +
+        (g.map ? g.map->kind : std::string("movingai")) + " map without one");
+  const WorldFrame* in_metres = frame == "world" ? world_frame : nullptr;
   const Grid& grid = g.graph->grid();
-  const Cell s = cell_arg(start, "start", grid);
-  const Cell t = cell_arg(goal, "goal", grid);
+  const Cell s = end_arg(start.obj, "start", grid, in_metres);
+  const Cell t = end_arg(goal.obj, "goal", grid, in_metres);
   QueryOptions q;
-  q.k = k;
+  // Without k: 10, or every class within the bound when there is one (as `taut paths` without
+  // -k).
+  q.k = k.value_or(10);
+  q.unlimited_k = !k && max_length_ratio;
   q.search = parse_search_kind(search);
   q.budget.time_limit_ms = time_limit_ms;
   q.budget.max_memory_mb = size_t(max_memory_mb);
-  const QueryResult r = run_search(*g.graph, s, t, q, cancel);
+  q.budget.max_partial_paths = size_t(max_partial_paths);
+  q.constraints.max_turn_deg = max_turn.value_or(0);
+  q.constraints.max_length_ratio = max_length_ratio.value_or(0);
+  q.constraints.avoid = avoid_arg(avoid.obj, in_metres);
+  if (!cancel.obj.is_none() && !py::hasattr(cancel.obj, "is_set"))
+    throw py::type_error("cancel must have an is_set() method (a threading.Event), got " +
+                         repr_text(cancel.obj));
+  const QueryResult r = run_search(*g.graph, s, t, q, cancel.obj);
   PyResult out;
   out.status = std::string(to_string(r.status));
   out.reachable = r.reachable;
-  const WorldFrame* frame = g.map && g.map->frame ? &*g.map->frame : nullptr;
-  for (const Path& p : r.paths) {
-    PyPath pp;
-    pp.waypoints = points_array(p.points, nullptr);
-    pp.waypoints_world = frame ? py::object(points_array(p.points, frame)) : py::none();
-    pp.length = p.length;
-    pp.found_ms = p.found_ms;
-    out.paths.push_back(std::move(pp));
-  }
+  out.start = py::make_tuple(s.x, s.y);
+  out.goal = py::make_tuple(t.x, t.y);
+  for (size_t i = 0; i < r.paths.size(); ++i)
+    out.paths.append(make_path(r.paths[i], int(i), world_frame));
   out.stats["connect_ms"] = r.stats.connect_ms;
   out.stats["search_ms"] = r.stats.search_ms;
   out.stats["expansions"] = r.stats.expansions;
   out.stats["peak_partial_paths"] = r.stats.peak_partial_paths;
   out.stats["memory_bytes"] = r.stats.memory_bytes;
+  out.stats["simple_bounds"] = r.stats.simple_bounds;
   return out;
 }
 
@@ -327,14 +600,75 @@ io::UnknownCells unknown_arg(const std::string& s) {
   throw py::value_error("unknown must be 'blocked' or 'free', got '" + s + "'");
 }
 
+std::string frame_repr(const WorldFrame& f) {
+  return "<taut.WorldFrame " + num_text(f.resolution) + " m per cell, origin (" +
+         num_text(f.origin_x) + ", " + num_text(f.origin_y) + ", " + num_text(f.yaw) + "), " +
+         std::to_string(f.height) + " rows>";
+}
+
+std::string map_repr(const PyMap& p) {
+  std::string s = "<taut.Map " + size_text(p.grid) + ", " +
+                  std::to_string(p.grid.blocked_count()) + " blocked, " + p.kind;
+  if (p.frame) s += ", " + num_text(p.frame->resolution) + " m per cell";
+  if (!p.path.empty()) s += ", from " + p.path;
+  return s + ">";
+}
+
+std::string fixed(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string path_repr(const PyPath& p) {
+  std::string s = "<taut.Path #" + std::to_string(p.rank) + ", length " + fixed(p.length, 3);
+  if (!p.length_world.is_none()) s += " (" + fixed(p.length_world.cast<double>(), 3) + " m)";
+  const py::ssize_t n = p.waypoints.shape(0);
+  return s + ", " + std::to_string(n) + " waypoints>";
+}
+
+std::string result_repr(const PyResult& r) {
+  std::string s = "<taut.Result " + r.status + ", " + std::to_string(py::len(r.paths)) +
+                  (py::len(r.paths) == 1 ? " path" : " paths");
+  if (!r.reachable) s += ", unreachable";
+  if (py::len(r.paths) > 0) {
+    const PyPath& first = r.paths[0].cast<const PyPath&>();
+    s += ", shortest " + fixed(first.length, 3);
+    if (!first.length_world.is_none()) s += " (" + fixed(first.length_world.cast<double>(), 3) + " m)";
+  }
+  return s + ">";
+}
+
+// Pickling for every protocol: py::pickle's __getstate__ / __setstate__ serve protocol 2 and
+// later only (object.__reduce_ex__ of protocols 0 and 1 cannot make a pybind11 object); this
+// reduces to copyreg.__newobj__(cls) and the state for all of them.
+template <class Class>
+void pickle_by_state(Class& cls) {
+  cls.def(
+      "__reduce_ex__",
+      [](const py::object& self, int) {
+        static const py::object newobj = py::module_::import("copyreg").attr("__newobj__");
+        return py::make_tuple(newobj, py::make_tuple(py::type::of(self)),
+                              self.attr("__getstate__")());
+      },
+      py::arg("protocol"), "pickle support: the class, and the state of __getstate__");
+}
+
 }  // namespace
 
-PYBIND11_MODULE(taut, m) {
+PYBIND11_MODULE(_taut, m) {
   m.doc() =
-      "taut: many topologically distinct any-angle paths on grid maps (tangent graphs).\n"
+      "The extension of the package taut (import taut, not this): maps, graphs, queries.\n"
       "Cells are (x, y) = (column, row), row 0 at the top; waypoints are in map units.";
+  // Classes and functions name their module after this: `taut.Map`, as users import them
+  // (signatures, reprs and pickles), not `taut._taut.Map`.
+  m.attr("__module__") = "taut";
   m.attr("__version__") = TAUT_VERSION;
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  input_error.attr("__module__") = "taut";
+  input_error.doc() =
+      "A map, graph or other input file that cannot be read or is malformed. A ValueError;\n"
+      "the message is one line, FILE:LINE: problem (as the taut program prints it).";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -343,51 +677,117 @@ PYBIND11_MODULE(taut, m) {
     }
   });
 
-  py::class_<WorldFrame>(m, "WorldFrame", "Where a map lies in the world (ROS conventions)")
-      .def_readonly("resolution", &WorldFrame::resolution, "metres per cell")
+  py::class_<WorldFrame> world_frame(m, "WorldFrame",
+                         "Where a map lies in the world, as ROS map_server defines it: origin is\n"
+                         "the pose (x, y, yaw) of the lower-left corner of the map, resolution\n"
+                         "the metres per cell; world y grows up, map y down:\n"
+                         "world = origin + R(yaw) * resolution * (map_x, height - map_y).");
+  world_frame
+      .def(py::init([](double resolution, std::tuple<double, double, double> origin, int height) {
+             const auto [ox, oy, yaw] = origin;
+             if (!(resolution > 0) || !std::isfinite(resolution))
+               throw py::value_error("WorldFrame: resolution must be finite and > 0");
+             if (!std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(yaw))
+               throw py::value_error("WorldFrame: origin must be three finite numbers");
+             if (height < 1 || height > Grid::kMaxSide)
+               throw py::value_error("WorldFrame: height must be 1.." +
+                                     std::to_string(Grid::kMaxSide) + " rows");
+             return WorldFrame{resolution, ox, oy, yaw, height};
+           }),
+           py::arg("resolution"), py::arg("origin"), py::arg("height"),
+           "A frame of resolution metres per cell, origin (x, y, yaw) of the lower-left corner,\n"
+           "for a map of height rows.")
+      .def_readonly("resolution", &WorldFrame::resolution, "metres per cell side")
       .def_property_readonly(
           "origin",
           [](const WorldFrame& f) { return py::make_tuple(f.origin_x, f.origin_y, f.yaw); },
-          "(x, y, yaw) of the lower-left corner of the map")
+          "(x, y, yaw) of the lower-left corner of the map: metres, metres, radians")
+      .def_readonly("height", &WorldFrame::height, "rows of the map (to flip y)")
       .def(
           "to_world",
           [](const WorldFrame& f, double x, double y) {
             const WorldPoint w = f.to_world(x, y);
             return py::make_tuple(w.x, w.y);
           },
-          py::arg("x"), py::arg("y"), "map units (y down) -> world metres (y up)")
+          py::arg("x"), py::arg("y"), "map units (x right, y down) -> world metres (y up)")
       .def(
           "to_map",
           [](const WorldFrame& f, double x, double y) {
             const WorldPoint p = f.to_map(x, y);
             return py::make_tuple(p.x, p.y);
           },
-          py::arg("x"), py::arg("y"), "world metres -> map units")
+          py::arg("x"), py::arg("y"), "world metres -> map units (the inverse of to_world)")
       .def(
           "to_cell",
           [](const WorldFrame& f, double x, double y) {
             const Cell c = f.to_cell(x, y);
             return py::make_tuple(c.x, c.y);
           },
-          py::arg("x"), py::arg("y"), "the cell (x, y) under a world point (may be outside)");
+          py::arg("x"), py::arg("y"),
+          "the cell (x, y) under a world point (it may lie outside the map); a point on an\n"
+          "edge shared by two cells belongs to the one east or north of it, as in nav2")
+      .def(
+          "cells_covering",
+          [](const WorldFrame& f, double x0, double y0, double x1, double y1) -> py::object {
+            const CellBox b = f.cells_covering(x0, y0, x1, y1);
+            if (b.empty()) return py::none();
+            return py::make_tuple(b.x0, b.y0, b.x1, b.y1);
+          },
+          py::arg("x0"), py::arg("y0"), py::arg("x1"), py::arg("y1"),
+          "the cell rectangle (x0, y0, x1, y1), inclusive, that covers the world rectangle\n"
+          "[x0, x1] x [y0, y1] in metres (a side on a grid line does not take in the cells\n"
+          "beyond it; with a yaw, its bounding box in map units), or None when it covers no\n"
+          "cell; what find_paths(avoid=..., frame='world') keeps out of")
+      .def(
+          "cell_centre",
+          [](const WorldFrame& f, int x, int y) {
+            const WorldPoint w = f.cell_centre({x, y});
+            return py::make_tuple(w.x, w.y);
+          },
+          py::arg("x"), py::arg("y"), "the world position (metres) of cell (x, y)'s centre")
+      .def("__repr__", &frame_repr)
+      .def(py::pickle([](const WorldFrame& f) { return py::tuple(frame_state(f)); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 5) bad_state("WorldFrame", "not a frame");
+                        const auto [res, ox, oy, yaw, h] =
+                            t.cast<std::tuple<double, double, double, double, int>>();
+                        if (!(res > 0) || h < 1) bad_state("WorldFrame", "bad values");
+                        return WorldFrame{res, ox, oy, yaw, h};
+                      }));
+  pickle_by_state(world_frame);
 
-  py::class_<PyMap, std::shared_ptr<PyMap>>(m, "Map", "A grid map: free and blocked cells")
+  py::class_<PyMap, std::shared_ptr<PyMap>> map_class(
+      m, "Map",
+      "A grid map: free and blocked cells, and for ROS maps (or arrays given a resolution)\n"
+      "the world frame. Made by taut.load_map or from a numpy array; immutable (inflate\n"
+      "returns a new map). Pickles (cells, frame, file name and kind).");
+  map_class
       .def(py::init(&map_from_array), py::arg("array"), py::kw_only(),
            py::arg("resolution") = py::none(), py::arg("origin") = py::none(),
-           "Map(array, *, resolution=None, origin=None): a 2-D numpy bool or uint8 array of\n"
+           "Map(array, *, resolution=None, origin=None): a 2-D numpy bool or integer array of\n"
            "shape (height, width), True / nonzero = blocked; row 0 is the top. With resolution\n"
-           "(m per cell) or origin (x, y, yaw) the map also gets a world frame.")
-      .def_property_readonly("width", [](const PyMap& p) { return p.grid.width(); })
-      .def_property_readonly("height", [](const PyMap& p) { return p.grid.height(); })
+           "(metres per cell) or origin (x, y, yaw of the lower-left corner) the map also gets\n"
+           "a world frame, as a ROS map has.")
       .def_property_readonly(
-          "shape", [](const PyMap& p) { return py::make_tuple(p.grid.height(), p.grid.width()); })
-      .def_property_readonly("kind", [](const PyMap& p) { return p.kind; })
-      .def_property_readonly("path", [](const PyMap& p) { return p.path; })
+          "width", [](const PyMap& p) { return p.grid.width(); }, "columns")
+      .def_property_readonly(
+          "height", [](const PyMap& p) { return p.grid.height(); }, "rows")
+      .def_property_readonly(
+          "shape", [](const PyMap& p) { return py::make_tuple(p.grid.height(), p.grid.width()); },
+          "(height, width), as numpy orders it")
+      .def_property_readonly(
+          "kind", [](const PyMap& p) { return p.kind; }, "'movingai', 'ros' or 'array'")
+      .def_property_readonly(
+          "path", [](const PyMap& p) { return p.path; }, "the file it was read from ('' for arrays)")
       .def_property_readonly(
           "frame", [](const PyMap& p) { return p.frame ? py::cast(*p.frame) : py::none(); },
-          "the world frame (ROS maps), or None")
-      .def_property_readonly("blocked_count", [](const PyMap& p) { return p.grid.blocked_count(); })
-      .def_property_readonly("hash", [](const PyMap& p) { return p.grid.hash(); })
+          "the taut.WorldFrame (ROS maps, arrays given a resolution), or None")
+      .def_property_readonly(
+          "blocked_count", [](const PyMap& p) { return p.grid.blocked_count(); },
+          "number of blocked cells")
+      .def_property_readonly(
+          "hash", [](const PyMap& p) { return p.grid.hash(); },
+          "64-bit hash of the size and the cells (what a graph file is tied to)")
       .def(
           "blocked", [](const PyMap& p, int x, int y) { return p.grid.blocked(x, y); },
           py::arg("x"), py::arg("y"), "True for a blocked cell; cells outside the map are blocked")
@@ -403,29 +803,48 @@ PYBIND11_MODULE(taut, m) {
           "the cells as a (height, width) bool array, True = blocked")
       .def(
           "inflate",
-          [](const PyMap& p, double radius) {
+          [](const PyMap& p, double radius, const std::string& frame) {
             if (!(radius >= 0) || !std::isfinite(radius))
-              throw py::value_error("inflate: radius must be finite and >= 0");
+              throw py::value_error("inflate: radius must be finite and >= 0, got " +
+                                    num_text(radius));
+            if (frame != "grid" && frame != "world")
+              throw py::value_error("inflate: frame must be 'grid' (cells) or 'world' (metres), "
+                                    "got '" + frame + "'");
+            if (frame == "world" && !p.frame)
+              throw py::value_error("inflate: frame='world' needs a map with a world frame");
             auto out = std::make_shared<PyMap>(p);
-            out->grid = inflate(p.grid, radius);
+            {
+              py::gil_scoped_release release;
+              out->grid = frame == "world"
+                              ? inflate_within(p.grid, io::squared_cells_from_metres(
+                                                           radius, p.frame->resolution))
+                              : inflate(p.grid, radius);
+            }
             return out;
           },
-          py::arg("radius_cells"),
-          "a copy with every cell within radius_cells (centre to centre) of a blocked cell blocked")
-      .def("__repr__", [](const PyMap& p) {
-        return "<taut.Map " + size_text(p.grid) + ", " + std::to_string(p.grid.blocked_count()) +
-               " blocked" + (p.path.empty() ? std::string() : ", from " + p.path) + ">";
-      });
+          py::arg("radius"), py::kw_only(), py::arg("frame") = "grid",
+          "A copy with every cell blocked whose centre lies within radius (centre to centre,\n"
+          "inclusive: a disc) of a blocked cell's centre, by an exact Euclidean distance\n"
+          "transform. radius is in cells, or in metres with frame='world' (the rule of\n"
+          "load_map(inflate=...) for ROS maps). The outside of the map does not count as an\n"
+          "obstacle here.")
+      .def("__repr__", &map_repr)
+      .def(py::pickle([](const PyMap& p) { return map_state(p); }, &map_from_state));
+  pickle_by_state(map_class);
 
   m.def(
       "load_map",
       [](const std::string& path, double inflate_r, const std::string& unknown) {
         if (!(inflate_r >= 0) || !std::isfinite(inflate_r))
-          throw py::value_error("inflate must be finite and >= 0");
+          throw py::value_error("inflate must be finite and >= 0, got " + num_text(inflate_r));
         io::MapLoadOptions o;
         o.inflate = inflate_r;
         o.unknown = unknown_arg(unknown);
-        io::LoadedMap l = io::load_map(path, o);
+        io::LoadedMap l;
+        {
+          py::gil_scoped_release release;
+          l = io::load_map(path, o);
+        }
         auto p = std::make_shared<PyMap>();
         p->grid = std::move(l.grid);
         p->frame = l.frame;
@@ -434,62 +853,153 @@ PYBIND11_MODULE(taut, m) {
         return p;
       },
       py::arg("path"), py::kw_only(), py::arg("inflate") = 0.0, py::arg("unknown") = "blocked",
-      "Reads a MovingAI .map or a ROS map_server .yaml. inflate: clearance radius (cells, or\n"
-      "metres with a ROS map); unknown: 'blocked' or 'free' for ROS maps' unknown cells.\n"
+      "Reads a MovingAI .map or a ROS map_server .yaml (by the extension, else the content).\n"
+      "inflate: clearance radius, in cells for a MovingAI map and in METRES for a ROS map (as\n"
+      "taut paths --inflate); unknown: 'blocked' or 'free' for a ROS map's unknown cells.\n"
       "Raises taut.InputError (a ValueError) for unreadable or malformed files.");
 
-  py::class_<PyPath>(m, "Path", "One path: its waypoints and length")
-      .def_readonly("waypoints", &PyPath::waypoints, "N x 2 float64 array, map units (x, y)")
+  py::class_<PyPath>(m, "Path",
+                     "One path of an answer, from the start cell's centre to the goal cell's.\n"
+                     "numpy.asarray(path) is its N x 2 waypoints (float64, map units); len(path)\n"
+                     "their number.")
+      .def_readonly("rank", &PyPath::rank, "its index in the answer (0: the shortest)")
+      .def_readonly("waypoints", &PyPath::waypoints,
+                    "N x 2 float64 array (x, y) in map units: the ends are cell centres (.5),\n"
+                    "the bends obstacle corners (integers)")
       .def_readonly("waypoints_world", &PyPath::waypoints_world,
                     "N x 2 float64 array in metres when the map has a world frame, else None")
       .def_readonly("length", &PyPath::length, "length in map units (cells)")
+      .def_readonly("length_world", &PyPath::length_world,
+                    "length in metres when the map has a world frame, else None")
       .def_readonly("found_ms", &PyPath::found_ms,
                     "milliseconds from the start of the query until the search found it")
-      .def("__len__", [](const PyPath& p) { return p.waypoints.shape(0); })
-      .def("__repr__", [](const PyPath& p) {
-        return "<taut.Path length " + std::to_string(p.length) + ", " +
-               std::to_string(p.waypoints.shape(0)) + " waypoints>";
-      });
-
-  py::class_<PyResult>(m, "Result", "The answer to a query")
-      .def_readonly("status", &PyResult::status,
-                    "k_reached, exhausted, time_limit, memory_limit or cancelled")
-      .def_readonly("reachable", &PyResult::reachable)
-      .def_readonly("paths", &PyResult::paths, "paths in non-decreasing length")
-      .def_readonly("stats", &PyResult::stats)
-      .def("__len__", [](const PyResult& r) { return r.paths.size(); })
-      .def("__repr__", [](const PyResult& r) {
-        return "<taut.Result " + r.status + ", " + std::to_string(r.paths.size()) + " paths>";
-      });
-
-  py::class_<PyGraph>(m, "Graph", "The tangent graph of a map; immutable, shareable")
-      .def_property_readonly("node_count", [](const PyGraph& g) { return g.graph->node_count(); })
-      .def_property_readonly("edge_count", [](const PyGraph& g) { return g.graph->edge_count(); })
-      .def_property_readonly("map", [](const PyGraph& g) { return g.map; })
       .def(
-          "save", [](const PyGraph& g, const std::string& path) { io::save_graph(*g.graph, path); },
-          py::arg("path"), "Writes the graph file (load it with taut.load_graph)")
-      .def("find_paths", &find, py::arg("start"), py::arg("goal"), py::arg("k") = 10,
-           py::arg("search") = "best", py::arg("time_limit_ms") = taut::Budget::kDefaultTimeLimitMs,
-           py::kw_only(), py::arg("max_memory_mb") = (long long)taut::Budget::kDefaultMemoryMb,
-           py::arg("cancel") = py::none(),
-           "Up to k paths from the centre of cell start=(x, y) to that of goal, each in its own\n"
-           "homotopy class. search='best': the k shortest classes in order; 'paper': the\n"
-           "paper's search. time_limit_ms (default 10000) and max_memory_mb (default 1024;\n"
-           "0: none) bound the query (taut::Budget); the paths found by then are returned with\n"
-           "status 'time_limit' or 'memory_limit'. cancel: an object with is_set() (a\n"
-           "threading.Event), looked at every 20 ms; once set, the search stops with status\n"
-           "'cancelled'. Ctrl-C (any signal whose handler raises) interrupts a search run\n"
-           "from the main thread within about 20 ms. The GIL is released while searching.")
-      .def("__repr__", [](const PyGraph& g) {
-        return "<taut.Graph " + std::to_string(g.graph->node_count()) + " nodes, " +
-               std::to_string(g.graph->edge_count()) + " edges>";
-      });
+          "__len__", [](const PyPath& p) { return p.waypoints.shape(0); },
+          "the number of waypoints")
+      .def(
+          "__array__",
+          [](const PyPath& p, const py::object& dtype, const py::object& copy) {
+            py::object a = p.waypoints;
+            if (!dtype.is_none()) a = a.attr("astype")(dtype, py::arg("copy") = false);
+            if (!copy.is_none() && copy.cast<bool>() && a.is(p.waypoints)) a = a.attr("copy")();
+            return a;
+          },
+          py::arg("dtype") = py::none(), py::arg("copy") = py::none(),
+          "the waypoints as an N x 2 array (numpy.asarray(path))")
+      .def("__repr__", &path_repr);
+
+  py::class_<PyResult>(m, "Result",
+                       "The answer to a query: a sequence of taut.Path in non-decreasing length\n"
+                       "(len(result), result[i], for path in result), with the status.")
+      .def_readonly("status", &PyResult::status,
+                    "why the search stopped: 'k_reached', 'exhausted' (every class there is was\n"
+                    "found), 'time_limit', 'memory_limit' or 'cancelled'")
+      .def_readonly("reachable", &PyResult::reachable,
+                    "False when the goal lies in another free region than the start")
+      .def_readonly("start", &PyResult::start, "the start cell (x, y) searched from")
+      .def_readonly("goal", &PyResult::goal, "the goal cell (x, y)")
+      .def_readonly("paths", &PyResult::paths, "list of taut.Path, in non-decreasing length")
+      .def_readonly("stats", &PyResult::stats,
+                    "dict: connect_ms, search_ms, expansions, peak_partial_paths, memory_bytes,\n"
+                    "simple_bounds")
+      .def(
+          "__len__", [](const PyResult& r) { return py::len(r.paths); }, "the number of paths")
+      .def(
+          "__getitem__",
+          [](const PyResult& r, const py::object& i) { return r.paths.attr("__getitem__")(i); },
+          py::arg("index"), "result[i]: the path of rank i (negative and slices as for a list)")
+      .def(
+          "__iter__", [](const PyResult& r) { return r.paths.attr("__iter__")(); },
+          "iterates over the paths, shortest first")
+      .def("__repr__", &result_repr);
+
+  py::class_<PyGraph> graph_class(m, "Graph",
+                      "The tangent graph of a map (taut.build_graph, taut.load_graph): immutable,\n"
+                      "shareable between threads; answers queries with find_paths. Pickles\n"
+                      "with its map, in the graph file format.");
+  graph_class
+      .def_property_readonly(
+          "node_count", [](const PyGraph& g) { return g.graph->node_count(); },
+          "nodes: the convex obstacle corners")
+      .def_property_readonly(
+          "edge_count", [](const PyGraph& g) { return g.graph->edge_count(); },
+          "directed edges between corners")
+      .def_property_readonly(
+          "map", [](const PyGraph& g) { return g.map; }, "the taut.Map it was made for")
+      .def(
+          "save",
+          [](const PyGraph& g, const std::string& path) {
+            py::gil_scoped_release release;
+            io::save_graph(*g.graph, path);
+          },
+          py::arg("path"),
+          "Writes the graph file (load it with taut.load_graph); replaces only a missing file\n"
+          "or a graph file, atomically; raises taut.InputError otherwise")
+      .def("find_paths", &find, py::arg("start"), py::arg("goal"), py::arg("k") = py::none(),
+           py::arg("search") = "best", py::arg("time_limit_ms") = Budget::kDefaultTimeLimitMs,
+           py::kw_only(), py::arg("max_memory_mb") = (long long)Budget::kDefaultMemoryMb,
+           py::arg("max_partial_paths") = 0, py::arg("cancel") = py::none(),
+           py::arg("max_turn") = py::none(), py::arg("max_length_ratio") = py::none(),
+           py::arg("avoid") = py::tuple(), py::arg("frame") = "grid",
+           "Up to k paths from the centre of the start cell to that of the goal, each in its\n"
+           "own homotopy class (the options of `taut paths`).\n"
+           "\n"
+           "start, goal: cells (x, y) = (column, row); with frame='world', points (x, y) in\n"
+           "  metres in the map's world frame (the cell under each point is used).\n"
+           "k: paths wanted (>= 1); None: 10, or with max_length_ratio every class within it.\n"
+           "search: 'best' (the k shortest classes, in order) or 'paper' (the paper's search).\n"
+           "time_limit_ms: the query's time budget (default 10000; 0: none).\n"
+           "max_memory_mb: its memory budget in MiB (default 1024; 0: none; at most 2**24).\n"
+           "max_partial_paths: a cap on stored partial paths (0: none).\n"
+           "cancel: an object with is_set() (a threading.Event), looked at every 20 ms; once\n"
+           "  set, the search stops with status 'cancelled'.\n"
+           "max_turn: every bend turns by at most this many degrees, in (0, 180].\n"
+           "max_length_ratio: every path at most this times the shortest (>= 1).\n"
+           "avoid: rectangles (x0, y0, x1, y1) no segment may touch: cells, inclusive; with\n"
+           "  frame='world' metres, taken as the cells that cover it (cells_covering).\n"
+           "frame: 'grid' (cells) or 'world' (metres; needs a map with a world frame).\n"
+           "\n"
+           "A budget that runs out returns the paths found by then, with status 'time_limit'\n"
+           "or 'memory_limit'. Ctrl-C interrupts a search run from the main thread within\n"
+           "about 20 ms (KeyboardInterrupt). The GIL is released while searching. Bad\n"
+           "arguments raise ValueError (out of range, a blocked or outside cell) or TypeError.")
+      .def("__repr__",
+           [](const PyGraph& g) {
+             return "<taut.Graph " + std::to_string(g.graph->node_count()) + " nodes, " +
+                    std::to_string(g.graph->edge_count()) + " edges, of a " +
+                    (g.map ? size_text(g.map->grid) + " " + g.map->kind : std::string()) +
+                    " map>";
+           })
+      .def(py::pickle(
+          [](const PyGraph& g) {
+            std::string bytes;
+            {
+              py::gil_scoped_release release;
+              bytes = io::encode_graph(*g.graph);
+            }
+            return py::make_tuple(kPickleVersion, g.map, py::bytes(bytes));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 3 || t[0].cast<int>() != kPickleVersion)
+              bad_state("Graph", "not a state this version of taut wrote");
+            auto map = t[1].cast<std::shared_ptr<PyMap>>();
+            const py::bytes bytes = t[2].cast<py::bytes>();
+            const std::string_view view = bytes;
+            TangentGraph g;
+            {
+              py::gil_scoped_release release;
+              g = io::decode_graph(view, map->grid, "pickled taut.Graph");
+            }
+            return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
+          }));
+  pickle_by_state(graph_class);
 
   m.def(
       "build_graph",
       [](std::shared_ptr<PyMap> map, int threads) {
-        if (threads < 0) throw py::value_error("threads must be >= 0 (0: all cores)");
+        if (threads < 0)
+          throw py::value_error("threads must be >= 0 (0: all cores), got " +
+                                std::to_string(threads));
         TangentGraph g;
         {
           py::gil_scoped_release release;
@@ -497,7 +1007,8 @@ PYBIND11_MODULE(taut, m) {
         }
         return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
       },
-      py::arg("map"), py::arg("threads") = 0, "Builds the tangent graph of a map");
+      py::arg("map"), py::arg("threads") = 0,
+      "Builds the tangent graph of a map (threads=0: all cores); the GIL is released meanwhile");
   m.def(
       "load_graph",
       [](const std::string& path, std::shared_ptr<PyMap> map) {
@@ -509,5 +1020,8 @@ PYBIND11_MODULE(taut, m) {
         return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
       },
       py::arg("path"), py::arg("map"),
-      "Reads a graph file made for this map; raises taut.InputError when it is not");
+      "Reads a graph file (Graph.save, taut graph -o) made for this map; raises\n"
+      "taut.InputError when it is not (another map, another inflation) or is corrupt");
+
+  py::delattr(m, "__module__");
 }
