@@ -42,7 +42,8 @@ if(TAUT_NODE)
   add_test(NAME viewer_e2e
     COMMAND ${TAUT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/viewer.test.mjs
             --taut $<TARGET_FILE:taut_cli> --map ${PROJECT_SOURCE_DIR}/data/maps/Berlin_1_256.map
-            --start 59,72 --goal 109,214 --k 12 --screenshot ${CMAKE_BINARY_DIR}/viewer.png)
+            --start 59,72 --goal 109,214 --k 12 --screenshot ${CMAKE_BINARY_DIR}/viewer.png
+            --ros-map ${CMAKE_CURRENT_SOURCE_DIR}/maps/ros/office.yaml)
 else()
   add_test(NAME viewer_e2e
     COMMAND sh -c "echo 'SKIPPED: node is not installed (scripts/setup.sh installs it)'; exit 77")

@@ -67,6 +67,15 @@
         `${w} × ${h} cells · tangent graph ${map.graph.nodes} nodes, ${map.graph.edges} edges ` +
         `(${map.graph.ms.toFixed(1)} ms)` +
         (map.frame ? ` · ${map.frame.resolution} m per cell` : '');
+    if (map.frame) {
+      // A ROS map: start and goal are typed in metres by default, lengths shown in metres.
+      const metres = document.createElement('option');
+      metres.value = 'metres';
+      metres.textContent = 'metres';
+      $('ends-unit').append(metres);
+      $('ends-unit').value = 'metres';
+    }
+    showEnds();
     const maxK = map.limits.max_k;
     $('k-number').max = maxK;
     $('k').max = Math.min(maxK, 100);
@@ -113,6 +122,24 @@
     const [ox, oy, yaw] = f.origin;
     const lx = f.resolution * mx, ly = f.resolution * (state.map.height - my);
     return [ox + Math.cos(yaw) * lx - Math.sin(yaw) * ly, oy + Math.sin(yaw) * lx + Math.cos(yaw) * ly];
+  }
+
+  // World metres to the cell under the point, as WorldFrame::to_cell: floor in the world's
+  // upward rows (a point on an edge belongs to the cell east / north of it), then flip.
+  function toCell(wx, wy) {
+    const f = state.map.frame;
+    const [ox, oy, yaw] = f.origin;
+    let gx = wx - ox, gy = wy - oy;
+    if (yaw !== 0) {
+      const c = Math.cos(yaw), s = Math.sin(yaw);
+      [gx, gy] = [c * gx + s * gy, -s * gx + c * gy];
+    }
+    return { x: Math.floor(gx / f.resolution), y: state.map.height - 1 - Math.floor(gy / f.resolution) };
+  }
+
+  function metresText(c) {
+    const [wx, wy] = toWorld(c.x + 0.5, c.y + 0.5);
+    return `${+wx.toFixed(3)},${+wy.toFixed(3)}`;
   }
 
   function inMap(c) {
@@ -357,7 +384,64 @@
     $('start-text').textContent = state.start ? `${state.start.x},${state.start.y}` : 'click the map';
     $('goal-text').textContent = state.goal ? `${state.goal.x},${state.goal.y}` :
         (state.start ? 'click the map' : '–');
+    const frame = state.map && state.map.frame;
+    $('start-world').textContent = frame && state.start ? `(${metresText(state.start).replace(',', ', ')} m)` : '';
+    $('goal-world').textContent = frame && state.goal ? `(${metresText(state.goal).replace(',', ', ')} m)` : '';
+    // The typed fields follow the ends set by clicks, in the chosen unit.
+    const metres = $('ends-unit').value === 'metres';
+    for (const [end, id] of [[state.start, 'start-input'], [state.goal, 'goal-input']]) {
+      const input = $(id);
+      input.classList.remove('bad');
+      input.value = end ? (metres ? metresText(end) : `${end.x},${end.y}`) : '';
+    }
+    $('start-input').placeholder = $('goal-input').placeholder = metres ? 'x,y in metres' : 'x,y (column,row)';
   }
+
+  // ---- typed ends: "x,y" cells, or metres for a ROS map ----
+
+  // A typed end as a free cell of the map, or {error}.
+  function parseEnd(text, what) {
+    const metres = $('ends-unit').value === 'metres';
+    const m = text.trim().match(/^\(?\s*([-+]?[\d.]+(?:e[-+]?\d+)?)\s*[,\s]\s*([-+]?[\d.]+(?:e[-+]?\d+)?)\s*\)?$/i);
+    const x = m ? Number(m[1]) : NaN, y = m ? Number(m[2]) : NaN;
+    if (!Number.isFinite(x) || !Number.isFinite(y)) {
+      return { error: `${what}: expected x,y ${metres ? 'in metres' : 'as whole cells (column,row)'}, found '${text.trim()}'` };
+    }
+    let c;
+    if (metres) {
+      c = toCell(x, y);
+    } else {
+      if (!Number.isInteger(x) || !Number.isInteger(y)) {
+        return { error: `${what}: cells are whole numbers (column,row), found '${text.trim()}'` };
+      }
+      c = { x, y };
+    }
+    const where = metres ? `${what} ${x},${y} m (cell ${c.x},${c.y})` : `${what} ${c.x},${c.y}`;
+    if (!inMap(c)) return { error: `${where} is outside the ${state.map.width}×${state.map.height} map.` };
+    if (isBlocked(c)) return { error: `${where} is a blocked cell: pick a free cell.` };
+    return { cell: c };
+  }
+
+  function typedEnds(ev) {
+    ev.preventDefault();
+    if (!state.map) return;
+    const s = parseEnd($('start-input').value, 'Start');
+    const g = parseEnd($('goal-input').value, 'Goal');
+    $('start-input').classList.toggle('bad', !!s.error);
+    $('goal-input').classList.toggle('bad', !!g.error);
+    if (s.error || g.error) {
+      showStatus(s.error || g.error, true);
+      return;
+    }
+    state.start = s.cell;
+    state.goal = g.cell;
+    state.next = 'start';
+    showEnds();
+    draw();
+    runQuery();
+  }
+  $('ends-form').addEventListener('submit', typedEnds);
+  $('ends-unit').addEventListener('change', showEnds);
 
   // ---- queries ----
 
@@ -508,7 +592,15 @@
       rank.textContent = `#${r}`;
       const length = document.createElement('span');
       length.className = 'length';
-      length.textContent = p.length.toFixed(3);
+      if (a.frame) {
+        // A ROS map: metres, the length in cells in the tooltip.
+        const m = p.length_world ?? p.length * a.frame.resolution;
+        li.dataset.lengthWorld = String(m);
+        length.textContent = `${m.toFixed(3)} m`;
+        length.title = `${p.length.toFixed(3)} cells`;
+      } else {
+        length.textContent = p.length.toFixed(3);
+      }
       const bends = document.createElement('span');
       bends.className = 'bends';
       const b = Math.max(0, p.waypoints.length - 2);

@@ -1,11 +1,13 @@
 // viewer.test.mjs: end-to-end test of `taut serve` and its page in headless Chromium.
 //
 //   node viewer.test.mjs --taut BUILD/taut --map MAP --start X,Y --goal X,Y --k K
-//                        [--screenshot FILE]
+//                        [--screenshot FILE] [--ros-map MAP.yaml]
 //
 // Starts the server on a free port, opens the page, clicks the start and the goal, waits for the
 // paths, checks the side list (K entries, non-decreasing lengths), hovering, the tangent-graph
-// toggle and both downloads, and saves a screenshot. Exit 0: passed, 1: failed, 77: skipped
+// toggle and both downloads, and saves a screenshot; then types a start and a goal. With
+// --ros-map it also serves a ROS map and types the ends in metres (lengths shown in metres), and
+// checks the layout of a small window. Exit 0: passed, 1: failed, 77: skipped
 // (only when Chromium is not installed).
 import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
@@ -16,7 +18,7 @@ const SKIP = 77;
 const CHROMIUM = process.env.TAUT_CHROMIUM || '/usr/bin/chromium';
 
 function parseArgs(argv) {
-  const args = { start: '59,72', goal: '109,214', k: 12, screenshot: '' };
+  const args = { start: '59,72', goal: '109,214', k: 12, screenshot: '', 'ros-map': '' };
   for (let i = 0; i < argv.length; i += 2) {
     const key = argv[i].replace(/^--/, '');
     if (!(key in args) && key !== 'taut' && key !== 'map') throw new Error(`unknown option ${argv[i]}`);
@@ -59,6 +61,58 @@ function startServer(taut, map) {
       reject(new Error(`taut serve exited with ${code} before serving: ${out}`));
     });
   });
+}
+
+// A ROS map: the ends typed in metres, the lengths in metres, and a small window's layout.
+async function rosChecks(context, args, problems) {
+  const server = await startServer(args.taut, args['ros-map']);
+  const origin = server.url.replace(/\/$/, '');
+  try {
+    const page = await context.newPage();
+    page.on('pageerror', (e) => problems.push(`page error (ROS map): ${e.message}`));
+    page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (ROS map): ${m.text()}`); });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.getElementById('map-info').textContent !== '', null, { timeout: 30000 });
+    check(await page.inputValue('#ends-unit') === 'metres', 'a ROS map takes typed ends in metres');
+    // (-1.65, 3.65) m lies in cell (3, 3) of tests/maps/ros/office.yaml, (1.55, 1.45) m in (35, 25).
+    await page.fill('#start-input', '-1.65,3.65');
+    await page.fill('#goal-input', '1.55, 1.45');
+    await page.press('#goal-input', 'Enter');
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    const ends = [await page.textContent('#start-text'), await page.textContent('#goal-text')];
+    check(ends[0] === '3,3' && ends[1] === '35,25', `ends typed in metres are cells 3,3 and 35,25 (${ends.join(' ')})`);
+    check(/-1\.65, 3\.65 m/.test(await page.textContent('#start-world')), 'the start is also shown in metres');
+    const rows = await page.$$eval('#paths li', (lis) => lis.map((li) => ({
+      cells: Number(li.dataset.length), metres: Number(li.dataset.lengthWorld),
+      text: li.querySelector('.length').textContent })));
+    const query = await page.evaluate(() => window.tautViewer.state.query);
+    const api = await (await fetch(`${origin}/api/paths?${query}`)).json();
+    check(rows.length > 0 && rows.every((r, i) => / m$/.test(r.text) &&
+          Math.abs(r.metres - api.paths[i].length * api.frame.resolution) < 1e-6 &&
+          Math.abs(Number(r.text.replace(' m', '')) - r.metres) < 6e-4),
+          `lengths are shown in metres: ${rows.slice(0, 3).map((r) => r.text).join(', ')}`);
+    await page.selectOption('#ends-unit', 'cells');
+    check(await page.inputValue('#start-input') === '3,3', 'switching to cells shows the typed start as a cell');
+    await page.fill('#start-input', '0,0');
+    await page.press('#start-input', 'Enter');
+    check(/blocked cell/.test(await page.textContent('#status')), 'a typed blocked cell is refused');
+
+    // A small window: the panel goes above the map, the whole width, and the map keeps room.
+    await page.setViewportSize({ width: 480, height: 760 });
+    await page.waitForTimeout(150);
+    const box = await page.evaluate(() => {
+      const p = document.getElementById('panel').getBoundingClientRect();
+      const c = document.getElementById('map').getBoundingClientRect();
+      return { pw: p.width, pb: p.bottom, ct: c.top, ch: c.height, cw: c.width, sw: document.documentElement.scrollWidth };
+    });
+    check(box.pw >= 470 && box.ct >= box.pb - 1 && box.ch >= 250 && box.cw >= 470 && box.sw <= 480,
+          `a 480 px wide window puts the panel above the map (${JSON.stringify(box)})`);
+    await page.close();
+  } finally {
+    const exited = new Promise((resolve) => server.child.on('exit', (code) => resolve(code)));
+    server.child.kill('SIGTERM');
+    await exited;
+  }
 }
 
 async function main() {
@@ -157,6 +211,37 @@ async function main() {
       console.log(`wrote ${args.screenshot}`);
     }
 
+    // Typed ends: the start and goal typed as cells (here the other way round) run the query
+    // as clicks do; a cell outside the map or a malformed entry is refused with a message.
+    await page.fill('#start-input', args.goal);
+    await page.fill('#goal-input', args.start);
+    await page.press('#goal-input', 'Enter');
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    check((await page.textContent('#start-text')) === args.goal && (await page.textContent('#goal-text')) === args.start,
+          `typed ends set the start to ${args.goal} and the goal to ${args.start}`);
+    const typedQuery = await page.evaluate(() => window.tautViewer.state.query);
+    check(new URLSearchParams(typedQuery).get('start') === args.goal, `the typed query asks for start=${args.goal}`);
+    const typedApi = await (await fetch(`${origin}/api/paths?${typedQuery}`)).json();
+    const typedLengths = await page.$$eval('#paths li', (lis) => lis.map((li) => Number(li.dataset.length)));
+    check(typedLengths.length === args.k && typedApi.paths.every((p, i) => Math.abs(p.length - typedLengths[i]) < 1e-9),
+          `the typed query's list matches /api/paths (${typedLengths.length} paths)`);
+    const queriesBefore = await page.evaluate(() => window.tautViewer.state.seq);
+    await page.fill('#start-input', '9999,5');
+    await page.press('#start-input', 'Enter');
+    const outside = await page.textContent('#status');
+    check(/outside the \d+×\d+ map/.test(outside) && await page.getAttribute('#status', 'class') === 'error',
+          `a typed cell outside the map is refused: "${outside}"`);
+    await page.fill('#start-input', 'here');
+    await page.press('#start-input', 'Enter');
+    const malformed = await page.textContent('#status');
+    check(/expected x,y/.test(malformed), `a malformed entry is refused: "${malformed}"`);
+    check(await page.evaluate(() => window.tautViewer.state.seq) === queriesBefore, 'refused entries send no query');
+    await page.fill('#start-input', args.start);
+    await page.fill('#goal-input', args.goal);
+    await page.click('#ends-go');
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    check((await page.textContent('#start-text')) === args.start, 'the Go button runs the typed query');
+
     // While a search runs: a spinner, the elapsed time and an enabled Cancel button, which
     // aborts the request (the server cancels a search whose client went away: test_server's
     // AnAbortedFetchCancelsItsSearch). The request is held by the test, so the search cannot
@@ -195,6 +280,8 @@ async function main() {
     check(busy.status === 2 && /cannot listen on 127\.0\.0\.1:\d+/.test(busy.stderr), `a busy port is exit 2: ${busy.stderr.trim()}`);
     const missing = spawnSync(args.taut, ['serve', 'no-such.map', '--port', '0'], { encoding: 'utf8', timeout: 60000 });
     check(missing.status === 3 && /no-such\.map/.test(missing.stderr), `a missing map is exit 3: ${missing.stderr.trim()}`);
+
+    if (args['ros-map']) await rosChecks(context, args, problems);
 
     check(problems.length === 0, `no page errors or outside requests${problems.length ? ': ' + problems.join('; ') : ''}`);
   } finally {
