@@ -3,6 +3,8 @@
 // documented in docs/cli.md.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <charconv>
 #include <cstdint>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/io/svg.hpp"
+#include "taut/world_frame.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/verify.hpp"
@@ -399,6 +402,7 @@ struct PathsCommand {
   std::vector<std::string> avoid;
   std::string json, svg, scen, tsv;
   bool svg_graph = false;
+  double svg_crop = 0;
   bool no_timing = false;
   long long first = -1;
   CLI::App* cmd = nullptr;
@@ -456,6 +460,10 @@ void add_paths_command(CLI::App& app, PathsCommand& c) {
       ->type_name("FILE");
   cmd->add_option("--svg", c.svg, "Draw the map and the paths to FILE")->type_name("FILE");
   cmd->add_flag("--svg-graph", c.svg_graph, "Also draw the tangent graph's edges in the SVG");
+  cmd->add_option("--svg-crop", c.svg_crop,
+                  "Draw only the free area of the map (its bounding box, with the paths) plus "
+                  "this margin (cells; metres with --frame world)")
+      ->type_name("MARGIN");
   cmd->add_flag("--no-timing", c.no_timing,
                 "Leave timing_ms out of the JSON (byte-identical output for the same query)");
   cmd->add_option("--scen", c.scen, "Batch mode: run the problems of this scenario file")
@@ -475,12 +483,64 @@ AvoidRect parse_rect(const std::string& text) {
   return r;
 }
 
+// --avoid X0,Y0,X1,Y1 in metres (--frame world): four finite numbers, X0 < X1 and Y0 < Y1.
+struct WorldRect {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+WorldRect parse_world_rect(const std::string& text) {
+  double v[4] = {0, 0, 0, 0};
+  size_t at = 0;
+  bool ok = true;
+  for (int i = 0; i < 4 && ok; ++i) {
+    const size_t end = i < 3 ? text.find(',', at) : text.size();
+    if (end == std::string::npos) {
+      ok = false;
+      break;
+    }
+    const char* b = text.data() + at;
+    const char* e = text.data() + end;
+    if (b != e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, v[i]);
+    ok = b != e && r.ec == std::errc() && r.ptr == e && std::isfinite(v[i]);
+    at = end + 1;
+  }
+  if (!ok)
+    throw UsageError("--avoid: expected X0,Y0,X1,Y1 in metres (--frame world), found '" + text +
+                     "'");
+  if (!(v[0] < v[2] && v[1] < v[3]))
+    throw UsageError("--avoid " + text +
+                     ": in metres X0 must be below X1 and Y0 below Y1 (a rectangle with an "
+                     "inside)");
+  return {v[0], v[1], v[2], v[3]};
+}
+
+// The keep-out rectangles in cells: as given (--frame grid), or the cells covering each
+// rectangle in metres (--frame world, WorldFrame::cells_covering).
+std::vector<AvoidRect> avoid_cells(const std::vector<std::string>& avoid, bool world,
+                                   const io::LoadedMap* map) {
+  std::vector<AvoidRect> out;
+  for (const std::string& a : avoid) {
+    if (!world) {
+      out.push_back(parse_rect(a));
+      continue;
+    }
+    const WorldRect w = parse_world_rect(a);
+    if (!map) continue;  // checking the syntax only
+    const CellBox b = map->frame->cells_covering(w.x0, w.y0, w.x1, w.y1);
+    if (b.empty())
+      throw UsageError("--avoid " + a + " m covers no cell of " + map->path);
+    out.push_back({b.x0, b.y0, b.x1, b.y1});
+  }
+  return out;
+}
+
 // No -k with a length bound asks for every class within it.
 bool all_within_bound(const PathsCommand& c) {
   return c.max_length_ratio > 0 && c.cmd->count("-k") == 0;
 }
 
-QueryOptions query_options(const PathsCommand& c) {
+QueryOptions query_options(const PathsCommand& c, const std::vector<AvoidRect>& avoid) {
   QueryOptions q;
   q.k = c.k;
   q.unlimited_k = all_within_bound(c);
@@ -490,7 +550,7 @@ QueryOptions query_options(const PathsCommand& c) {
   q.budget.max_partial_paths = size_t(c.max_partial);
   q.constraints.max_turn_deg = c.max_turn;
   q.constraints.max_length_ratio = c.max_length_ratio;
-  for (const std::string& a : c.avoid) q.constraints.avoid.push_back(parse_rect(a));
+  q.constraints.avoid = avoid;
   return q;
 }
 
@@ -515,7 +575,7 @@ void validate_paths_usage(const PathsCommand& c) {
   if (c.cmd->count("--max-length-ratio") && !(c.max_length_ratio >= 1))
     throw UsageError("--max-length-ratio must be at least 1, found " +
                      format("%g", c.max_length_ratio));
-  for (const std::string& a : c.avoid) parse_rect(a);
+  avoid_cells(c.avoid, c.frame == "world", nullptr);
   if (c.scen.empty()) {
     if (c.start.empty()) throw UsageError("--start X,Y is required (or --scen FILE)");
     if (c.goal.empty()) throw UsageError("--goal X,Y is required (or --scen FILE)");
@@ -538,17 +598,64 @@ void validate_paths_usage(const PathsCommand& c) {
       throw UsageError("--first must be at least 0, found " + std::to_string(c.first));
   }
   if (c.svg_graph && c.svg.empty()) throw UsageError("--svg-graph needs --svg FILE");
+  if (c.cmd->count("--svg-crop")) {
+    if (c.svg.empty()) throw UsageError("--svg-crop needs --svg FILE");
+    if (!(c.svg_crop >= 0 && c.svg_crop <= 1e6))
+      throw UsageError("--svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame "
+                       "world), found " + format("%g", c.svg_crop));
+  }
 }
 
-int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGraph& g) {
-  std::vector<io::ScenarioProblem> problems = io::read_scenario(c.scen);
+// The --svg-crop margin in whole cells: metres with --frame world, rounded up.
+int crop_margin_cells(const PathsCommand& c, const io::LoadedMap& map) {
+  const double cells = c.frame == "world" ? c.svg_crop / map.frame->resolution : c.svg_crop;
+  return int(std::min(std::ceil(cells - 1e-9), double(Grid::kMaxSide)));
+}
+
+// Where the batch's rows go: stdout, or the --tsv file, each row flushed when its problem ends,
+// so that a run stopped at any point (killed, out of time) keeps every row it finished.
+class RowWriter {
+ public:
+  explicit RowWriter(const std::string& tsv) : path_(tsv) {
+    if (to_stdout()) return;
+    file_.open(tsv, std::ios::binary | std::ios::trunc);
+    if (!file_) throw InputError(tsv, 0, "cannot write file");
+  }
+  bool to_stdout() const { return path_.empty() || path_ == "-"; }
+  void row(const std::string& line) {
+    if (to_stdout()) {
+      std::cout << line << std::flush;
+      return;
+    }
+    file_ << line;
+    file_.flush();
+    if (!file_) throw InputError(path_, 0, "error while writing file");
+  }
+  void close() {
+    if (to_stdout()) return;
+    file_.close();
+    if (!file_) throw InputError(path_, 0, "error while writing file");
+  }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+};
+
+int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGraph& g,
+              const std::vector<AvoidRect>& avoid) {
+  // --first N reads N problems only: a bad line after them is never looked at.
+  const std::vector<io::ScenarioProblem> problems =
+      io::read_scenario(c.scen, c.first >= 0 ? size_t(c.first) : SIZE_MAX);
   io::validate_scenario(problems, map.grid, c.scen, map.path);
-  if (c.first >= 0 && size_t(c.first) < problems.size()) problems.resize(size_t(c.first));
-  const QueryOptions q = query_options(c);
+  const QueryOptions q = query_options(c, avoid);
+  RowWriter rows(c.tsv);
+  // Progress on stderr only for a person watching it, and not over rows on the same terminal.
+  const bool progress = isatty(STDERR_FILENO) && !(rows.to_stdout() && isatty(STDOUT_FILENO));
+  const auto t_batch = Clock::now();
   Workspace workspace;
-  std::string out =
-      "id\tstart\tgoal\tk\tpaths\tstatus\tshortest\tlongest\tconnect_ms\tsearch_ms"
-      "\ttotal_ms\texpansions\n";
+  rows.row("id\tstart\tgoal\tk\tpaths\tstatus\tshortest\tlongest\tconnect_ms\tsearch_ms"
+           "\ttotal_ms\texpansions\n");
   size_t with_paths = 0;
   double total = 0;
   for (size_t i = 0; i < problems.size(); ++i) {
@@ -558,35 +665,40 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
     const double ms = ms_since(t0);
     total += ms;
     with_paths += !r.paths.empty();
-    out += std::to_string(i) + "\t" + cell_text(p.start) + "\t" + cell_text(p.goal) + "\t" +
-           (all_within_bound(c) ? std::string("all") : std::to_string(c.k)) + "\t" +
-           std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) + "\t" +
-           (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
-           (r.paths.empty() ? "-" : format("%.6f", r.paths.back().length)) + "\t" +
-           format("%.3f", r.stats.connect_ms) + "\t" + format("%.3f", r.stats.search_ms) + "\t" +
-           format("%.3f", ms) + "\t" + std::to_string(r.stats.expansions) + "\n";
+    rows.row(std::to_string(i) + "\t" + cell_text(p.start) + "\t" + cell_text(p.goal) + "\t" +
+             (all_within_bound(c) ? std::string("all") : std::to_string(c.k)) + "\t" +
+             std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) + "\t" +
+             (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
+             (r.paths.empty() ? "-" : format("%.6f", r.paths.back().length)) + "\t" +
+             format("%.3f", r.stats.connect_ms) + "\t" + format("%.3f", r.stats.search_ms) +
+             "\t" + format("%.3f", ms) + "\t" + std::to_string(r.stats.expansions) + "\n");
+    if (progress)
+      std::cerr << "\rtaut: " << (i + 1) << "/" << problems.size() << " problems, "
+                << with_paths << " with paths, " << format("%.1f", ms_since(t_batch) / 1000)
+                << " s" << std::flush;
   }
-  if (c.tsv.empty() || c.tsv == "-") {
-    std::cout << out << std::flush;
-  } else {
-    write_output(c.tsv, out);
+  if (progress) std::cerr << "\n";
+  rows.close();
+  if (!rows.to_stdout())
     std::cout << c.scen << ": " << problems.size() << " problems, " << with_paths
               << " with paths, mean "
               << format("%.3f", problems.empty() ? 0 : total / problems.size())
               << " ms per query; wrote " << c.tsv << "\n";
-  }
   return with_paths == problems.size() ? kOk : kNoPath;
 }
 
 int run_paths(const PathsCommand& c) {
   const auto t_total = Clock::now();
   validate_paths_usage(c);
+  const auto t_map = Clock::now();
   const io::LoadedMap map = load_map(c.map);
+  const double map_ms = ms_since(t_map);
+  const bool world = c.frame == "world";
   std::optional<Cell> start, goal;
-  if (c.frame == "world" && !map.frame)
+  if (world && !map.frame)
     throw UsageError("--frame world needs a map with a world frame (a ROS map_server .yaml); " +
                      map.path + " is a " + map.kind + " map");
-  if (c.scen.empty() && c.frame == "world") {
+  if (c.scen.empty() && world) {
     start = world_end(map, c.start, "--start");
     goal = world_end(map, c.goal, "--goal");
   } else if (c.scen.empty()) {
@@ -595,8 +707,9 @@ int run_paths(const PathsCommand& c) {
     check_end(map.grid, *start, "--start", map.path);
     check_end(map.grid, *goal, "--goal", map.path);
   }
+  const std::vector<AvoidRect> avoid = avoid_cells(c.avoid, world, &map);
   const ObtainedGraph g = obtain_graph(map.grid, c.graph, map.path);
-  if (!c.scen.empty()) return run_batch(c, map, g);
+  if (!c.scen.empty()) return run_batch(c, map, g, avoid);
 
   io::AnswerInfo a;
   a.map_file = map.path;
@@ -606,9 +719,10 @@ int run_paths(const PathsCommand& c) {
   a.goal = *goal;
   a.k = all_within_bound(c) ? 0 : c.k;
   a.search = parse_search_kind(c.search);
-  a.result = find_paths(g.graph, *start, *goal, query_options(c));
+  a.result = find_paths(g.graph, *start, *goal, query_options(c, avoid));
   a.graph_nodes = g.graph.node_count();
   a.graph_edges = g.graph.edge_count();
+  a.map_ms = map_ms;
   a.graph_ms = g.ms;
   a.total_ms = ms_since(t_total);
   a.include_timing = !c.no_timing;
@@ -620,22 +734,37 @@ int run_paths(const PathsCommand& c) {
     io::SvgOptions so;
     so.title = fs::path(map.path).filename().string();
     if (c.svg_graph) so.graph = &g.graph;
+    so.as_read = &map.grid_as_read();
+    so.unknown = &map.unknown;
+    so.avoid = avoid;
+    so.frame = map.frame;
+    if (c.cmd->count("--svg-crop"))
+      so.crop = io::svg_crop_box(map.grid_as_read(), &map.unknown, *start, *goal, r.paths, avoid,
+                                 crop_margin_cells(c, map));
     write_output(c.svg, io::answer_to_svg(map.grid, *start, *goal, r.paths, so));
   }
   if (c.json != "-") {
     std::cout << map.path << ": " << a.width << "x" << a.height << ", " << a.graph_nodes
               << " nodes, " << a.graph_edges << " edges (graph " << (g.loaded ? "loaded" : "built")
               << " in " << format("%.3f", g.ms) << " ms)\n";
+    for (size_t i = 0; world && i < avoid.size(); ++i)
+      std::cout << "--avoid " << c.avoid[i] << " m: cells " << avoid[i].x0 << "," << avoid[i].y0
+                << " to " << avoid[i].x1 << "," << avoid[i].y1 << "\n";
     std::cout << r.paths.size() << (r.paths.size() == 1 ? " path" : " paths") << " from ("
               << cell_text(a.start) << ") to (" << cell_text(a.goal) << "), search " << c.search
               << ", status " << to_string(r.status) << ", "
               << format("%.3f", r.stats.connect_ms + r.stats.search_ms) << " ms\n";
     if (!r.reachable) std::cout << "no path: the goal lies in another free region than the start\n";
-    if (!r.paths.empty()) std::cout << "rank  length      bends\n";
+    if (!r.paths.empty())
+      std::cout << (map.frame ? "rank  length      metres      bends\n" : "rank  length      bends\n");
     for (size_t i = 0; i < r.paths.size(); ++i) {
-      char line[96];
-      std::snprintf(line, sizeof line, "%-5zu %-11.4f %zu\n", i, r.paths[i].length,
-                    r.paths[i].points.size() >= 2 ? r.paths[i].points.size() - 2 : 0);
+      char line[128];
+      const size_t bends = r.paths[i].points.size() >= 2 ? r.paths[i].points.size() - 2 : 0;
+      if (map.frame)
+        std::snprintf(line, sizeof line, "%-5zu %-11.4f %-11.4f %zu\n", i, r.paths[i].length,
+                      r.paths[i].length * map.frame->resolution, bends);
+      else
+        std::snprintf(line, sizeof line, "%-5zu %-11.4f %zu\n", i, r.paths[i].length, bends);
       std::cout << line;
     }
   }

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     const taut::Cell start{argc > 5 ? std::atoi(argv[2]) : 4, argc > 5 ? std::atoi(argv[3]) : 4};
     const taut::Cell goal{argc > 5 ? std::atoi(argv[4]) : 35, argc > 5 ? std::atoi(argv[5]) : 25};
     taut::io::MapLoadOptions load;
-    load.inflate = 0.15;  // clearance: metres for a ROS map, cells for a MovingAI map
+    load.inflate = 0.1;  // clearance: metres for a ROS map, cells for a MovingAI map
     const taut::io::LoadedMap map = taut::io::load_map(path, load);
     const taut::TangentGraph graph = taut::TangentGraph::build(map.grid);  // reuse per query
 

@@ -96,7 +96,7 @@ endif()
 # The taut program itself, one ctest entry per group of cases (tests/test_cli.py).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  foreach(group IN ITEMS Basics Graph Cache Paths Batch Check Constraints)
+  foreach(group IN ITEMS Basics Graph Cache Paths Batch Check Constraints Ros)
     add_test(NAME cli_${group}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                      $<TARGET_FILE:taut_cli> ${PROJECT_SOURCE_DIR} ${group})

@@ -9,8 +9,12 @@ import re
 import shutil
 import subprocess
 import sys
+import signal
+import struct
 import tempfile
+import time
 import unittest
+import zlib
 import xml.etree.ElementTree as ET
 
 TAUT = ""
@@ -262,7 +266,10 @@ class Paths(Base):
         self.assertEqual((a["start"], a["goal"], a["k"]), ([0, 2], [6, 2], 5))
         self.assertEqual((a["search"], a["status"], a["reachable"]), ("best", "exhausted", True))
         self.assertEqual(a["graph"], {"nodes": 4, "edges": 4})
-        self.assertEqual(list(a["timing_ms"]), ["graph", "connect", "search", "total"])
+        self.assertEqual(list(a["timing_ms"]), ["map", "graph", "connect", "search", "total"])
+        t = a["timing_ms"]
+        self.assertGreaterEqual(t["total"] + 0.002,
+                                t["map"] + t["graph"] + t["connect"] + t["search"])
         self.assertEqual(list(a["stats"]), ["expansions", "peak_partial_paths", "memory_bytes"])
         self.assertGreater(a["stats"]["memory_bytes"], 0)
         self.assertEqual(len(a["paths"]), 2)  # above and below the obstacle
@@ -368,6 +375,107 @@ class Batch(Base):
                            "3", "-k", "5", "--time-limit", "2000")
         self.assertEqual(rc, 0, err)
         self.assertEqual(len(out.strip().split("\n")), 4)
+
+    def test_first_reads_only_the_first_rows(self):
+        # A malformed row after the first N is never read with --first N.
+        name = self.path("bad_later.scen")
+        with open(name, "w") as f:
+            f.write("version 1\n")
+            f.write("0\tcli_block.map\t7\t5\t0\t2\t6\t2\t6.0\n")
+            f.write("0\tcli_block.map\t7\t5\t0\t0\t6\t4\t7.0\n")
+            f.write("this row is not a problem\n")
+        rc, out, err = run("paths", BLOCK, "--scen", name, "--first", "2")
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(len(out.strip().split("\n")), 3)
+        self.expect_error(3, ["paths", BLOCK, "--scen", name, "--first", "3"], "bad_later.scen:4",
+                          "expected 9 tab-separated fields")
+        self.expect_error(3, ["paths", BLOCK, "--scen", name], "bad_later.scen:4")
+
+    def slow_scenario(self, n):
+        # Berlin problems with K far beyond what 150 ms finds: each runs to its time limit.
+        name = self.path("slow.scen")
+        with open(name, "w") as f:
+            f.write("version 1\n")
+            for i in range(n):
+                f.write("0\tBerlin_1_256.map\t256\t256\t59\t72\t109\t214\t170.0\n")
+        return name
+
+    def test_rows_are_written_as_problems_end(self):
+        # A run killed midway keeps every finished row in its --tsv file, each row whole.
+        tsv = self.path("killed.tsv")
+        p = subprocess.Popen([TAUT, "paths", BERLIN, "--scen", self.slow_scenario(200), "-k",
+                              "1000000", "--time-limit", "150", "--tsv", tsv],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            deadline = time.time() + 60
+            while time.time() < deadline:
+                if os.path.exists(tsv) and open(tsv).read().count("\n") >= 4:
+                    break
+                time.sleep(0.05)
+            self.assertIsNone(p.poll(), "the batch ended before it was killed")
+            p.send_signal(signal.SIGTERM)
+            p.communicate(timeout=30)
+        finally:
+            if p.poll() is None:
+                p.kill()
+        text = open(tsv).read()
+        self.assertTrue(text.endswith("\n"), text)
+        rows = [l.split("\t") for l in text.strip().split("\n")]
+        self.assertEqual(rows[0], self.HEADER)
+        self.assertGreaterEqual(len(rows), 4)
+        self.assertLess(len(rows), 201)
+        for i, r in enumerate(rows[1:]):
+            self.assertEqual(len(r), 12, r)
+            self.assertEqual(r[0], str(i))
+            self.assertEqual(r[5], "time_limit")
+
+    def test_rows_reach_stdout_before_the_end(self):
+        # On stdout each row is flushed too: the first rows arrive while the batch still runs.
+        p = subprocess.Popen([TAUT, "paths", BERLIN, "--scen", self.slow_scenario(100), "-k",
+                              "1000000", "--time-limit", "150"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            header = p.stdout.readline()
+            first = p.stdout.readline()
+            self.assertEqual(header.rstrip("\n").split("\t"), self.HEADER)
+            self.assertEqual(first.split("\t")[0], "0")
+            self.assertIsNone(p.poll(), "the batch ended before its first row was read")
+        finally:
+            p.kill()
+            p.communicate(timeout=30)
+
+    def test_no_progress_when_stderr_is_not_a_terminal(self):
+        rc, out, err = run("paths", BLOCK, "--scen", self.scen(), "--tsv", self.path("o.tsv"))
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(err, "")
+
+    def test_progress_on_a_terminal(self):
+        # stderr on a pseudo-terminal: one progress line, rewritten with carriage returns.
+        import pty
+        master, slave = pty.openpty()
+        try:
+            p = subprocess.run([TAUT, "paths", BLOCK, "--scen", self.scen(), "--tsv",
+                                self.path("o.tsv")], stdout=subprocess.PIPE, stderr=slave,
+                               timeout=60)
+            os.close(slave)
+            slave = None
+            got = b""
+            while True:
+                try:
+                    chunk = os.read(master, 4096)
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                got += chunk
+        finally:
+            if slave is not None:
+                os.close(slave)
+            os.close(master)
+        self.assertEqual(p.returncode, 0)
+        text = got.decode()
+        self.assertIn("3/3 problems, 3 with paths", text)
+        self.assertIn("\r", text)
 
     def test_batch_errors(self):
         s = self.scen()
@@ -482,6 +590,196 @@ class Constraints(Base):
         self.expect_error(2, base + ["--max-length-ratio", "0.9"], "--max-length-ratio")
         self.expect_error(2, base + ["--avoid", "1,2,3"], "--avoid", "1,2,3")
         self.expect_error(2, base + ["--avoid", "5,5,4,6"], "--avoid")
+
+
+def ros_map(directory, name, rows, resolution=0.1, origin=(0.0, 0.0, 0.0)):
+    """Writes NAME.yaml and NAME.pgm: rows of '.' free, '@' occupied, '?' unknown."""
+    h, w = len(rows), len(rows[0])
+    shade = {".": 254, "@": 0, "?": 205}
+    with open(os.path.join(directory, name + ".pgm"), "wb") as f:
+        f.write(b"P5\n%d %d\n255\n" % (w, h))
+        f.write(bytes(shade[c] for row in rows for c in row))
+    with open(os.path.join(directory, name + ".yaml"), "w") as f:
+        f.write("image: %s.pgm\nresolution: %r\norigin: [%r, %r, %r]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n" % ((name, resolution) + origin))
+    return os.path.join(directory, name + ".yaml")
+
+
+def ros(name):
+    return os.path.join(SRC, "data", "ros", name)
+
+
+def segment_enters_open_rect(a, b, rect, shrink=1e-7):
+    """Does segment ab meet the interior of rect (x0, y0, x1, y1), shrunk by `shrink` for the
+    rounding of waypoints_world? Liang-Barsky in floating point."""
+    x0, y0, x1, y1 = rect[0] + shrink, rect[1] + shrink, rect[2] - shrink, rect[3] - shrink
+    t0, t1 = 0.0, 1.0
+    for p, q in ((-(b[0] - a[0]), a[0] - x0), (b[0] - a[0], x1 - a[0]),
+                 (-(b[1] - a[1]), a[1] - y0), (b[1] - a[1], y1 - a[1])):
+        if p == 0:
+            if q <= 0:
+                return False
+            continue
+        t = q / p
+        if p < 0:
+            t0 = max(t0, t)
+        else:
+            t1 = min(t1, t)
+    return t0 < t1
+
+
+class Ros(Base):
+    """ROS maps: --frame world for every coordinate option, metres in the answer and the SVG."""
+    DEPOT = None
+
+    def answer(self, *extra):
+        out = self.path("a.json")
+        rc, stdout, err = run("paths", *extra, "--json", out)
+        self.assertIn(rc, (0, 1), err)
+        with open(out) as f:
+            return json.load(f), stdout
+
+    def test_avoid_in_metres_keeps_paths_out(self):
+        q = [ros("depot.yaml"), "--frame", "world", "--start", "2,2", "--goal", "28,13", "-k", "8"]
+        rect = (13.0, 5.0, 17.0, 9.0)
+        free, _ = self.answer(*q)
+        # Without the zone the shortest path crosses it, so the test means something.
+        w = free["paths"][0]["waypoints_world"]
+        self.assertTrue(any(segment_enters_open_rect(w[i], w[i + 1], rect)
+                            for i in range(len(w) - 1)))
+        a, stdout = self.answer(*q, "--avoid", "13,5,17,9")
+        self.assertEqual(len(a["paths"]), 8)
+        # 13 m / 0.05 m = cell 260; world y 9 m is map row 307 - 180 = 127 (rows count down).
+        self.assertIn("--avoid 13,5,17,9 m: cells 260,127 to 339,206", stdout)
+        for p in a["paths"]:
+            w = p["waypoints_world"]
+            for i in range(len(w) - 1):
+                self.assertFalse(segment_enters_open_rect(w[i], w[i + 1], rect), (p["rank"], i))
+        # The same zone in cells gives the same answer.
+        cells, _ = self.answer(ros("depot.yaml"), "--start", "40,266", "--goal", "560,46", "-k",
+                               "8", "--avoid", "260,127,339,206")
+        self.assertEqual(cells["paths"], a["paths"])
+        # And taut check still verifies it (the zone is a constraint, the paths are taut).
+        rc, out, err = run("check", ros("depot.yaml"), self.path("a.json"))
+        self.assertEqual(rc, 0, out + err)
+
+    def test_avoid_on_a_rotated_map(self):
+        # A map turned by 0.5 rad: the cells cover the zone's bounding box in map units. A room
+        # with a pillar (x 1.8..2.2 m, y 1.3..1.7 m up the map): one path above it, one below.
+        rows = ["." * 40 for _ in range(30)]
+        for y in range(13, 17):
+            rows[y] = "." * 18 + "@" * 4 + "." * 18
+        yaml = ros_map(self.dir, "turned", rows, 0.1, (1.0, -2.0, 0.5))
+
+        def world(gx, gy):  # metres along the map's columns and up its rows
+            c, s = math.cos(0.5), math.sin(0.5)
+            return 1.0 + c * gx - s * gy, -2.0 + s * gx + c * gy
+        start, goal, above = world(0.55, 1.55), world(3.45, 1.55), world(2.0, 1.8)
+        q = [yaml, "--frame", "world", "--start=%.6f,%.6f" % start,
+             "--goal=%.6f,%.6f" % goal, "-k", "6"]
+        free, _ = self.answer(*q)
+        self.assertEqual((free["status"], len(free["paths"])), ("exhausted", 2))
+        # A zone (axis-aligned in the world) over the path above the pillar.
+        rect = (above[0] - 0.15, above[1] - 0.15, above[0] + 0.15, above[1] + 0.15)
+        self.assertEqual(sum(any(segment_enters_open_rect(w[i], w[i + 1], rect)
+                                 for i in range(len(w) - 1))
+                             for w in (p["waypoints_world"] for p in free["paths"])), 1)
+        zone = "%.6f,%.6f,%.6f,%.6f" % rect
+        a, _ = self.answer(*q, "--avoid=" + zone)
+        self.assertEqual(len(a["paths"]), 1)
+        for p in a["paths"]:
+            w = p["waypoints_world"]
+            for i in range(len(w) - 1):
+                self.assertFalse(segment_enters_open_rect(w[i], w[i + 1], rect), (p["rank"], i))
+
+    def test_world_coordinates_need_a_world_frame(self):
+        self.expect_error(2, ["paths", BERLIN, "--frame", "world", "--start", "1,1", "--goal",
+                              "2,2", "--avoid", "1,1,2,2"], "--frame world needs a map with a "
+                          "world frame", "movingai")
+        base = ["paths", ros("depot.yaml"), "--frame", "world", "--start", "2,2", "--goal",
+                "28,13"]
+        self.expect_error(2, base + ["--avoid", "1,2,3"], "--avoid", "in metres", "'1,2,3'")
+        self.expect_error(2, base + ["--avoid", "1,2,x,4"], "--avoid", "in metres")
+        self.expect_error(2, base + ["--avoid", "3,2,3,4"], "--avoid 3,2,3,4",
+                          "X0 must be below X1")
+        # Far outside the map: still a zone, it just holds nothing.
+        rc, out, err = run(*base, "--avoid=-900,-900,-800,-800")
+        self.assertEqual(rc, 0, err)
+
+    def test_lengths_in_metres(self):
+        a, stdout = self.answer(ros("depot.yaml"), "--frame", "world", "--start", "2,2", "--goal",
+                                "28,13", "-k", "3")
+        self.assertEqual(list(a["paths"][0]), ["rank", "length", "length_world", "waypoints",
+                                               "waypoints_world"])
+        for p in a["paths"]:
+            self.assertAlmostEqual(p["length_world"], p["length"] * 0.05, delta=1e-9)
+        self.assertIn("rank  length      metres      bends", stdout)
+        t = a["timing_ms"]
+        self.assertEqual(list(t), ["map", "graph", "connect", "search", "total"])
+        self.assertGreater(t["map"], 0)
+        self.assertGreaterEqual(t["total"] + 0.002,
+                                t["map"] + t["graph"] + t["connect"] + t["search"])
+        # A MovingAI map has no metres.
+        rc, out, err = run("paths", BLOCK, "--start", "0,2", "--goal", "6,2", "--json", "-")
+        self.assertNotIn("length_world", out)
+
+    def test_svg_in_metres_with_kinds_of_cells(self):
+        svg = self.path("d.svg")
+        rc, out, err = run("paths", ros("depot.yaml"), "--frame", "world", "--start", "2,2",
+                           "--goal", "28,13", "-k", "3", "--inflate", "0.2", "--avoid",
+                           "13,5,17,9", "--svg", svg)
+        self.assertEqual(rc, 0, err)
+        doc = ET.parse(svg).getroot()
+        ns = "{http://www.w3.org/2000/svg}"
+        classes = [e.get("class") for e in doc.iter()]
+        for c in ("cells-occupied", "cells-inflated", "avoid", "scale-bar"):
+            self.assertIn(c, classes)
+        texts = [e.text or "" for e in doc.iter(ns + "text")]
+        self.assertIn("5 m", texts)  # the scale bar: a quarter of 30.2 m, rounded down
+        self.assertTrue(any(t.startswith("0: ") and t.endswith(" m") for t in texts), texts)
+        for label in ("occupied", "inflated (clearance)", "keep-out (--avoid)"):
+            self.assertIn(label, texts)
+        avoid = [e for e in doc.iter(ns + "rect") if e.get("class") == "avoid"][0]
+        self.assertEqual([avoid.get(k) for k in ("x", "y", "width", "height")],
+                         ["260", "127", "80", "80"])
+        # A MovingAI map: no scale bar, lengths in cells.
+        rc, out, err = run("paths", BLOCK, "--start", "0,2", "--goal", "6,2", "--svg", svg)
+        doc = ET.parse(svg).getroot()
+        self.assertNotIn("scale-bar", [e.get("class") for e in doc.iter()])
+
+    def test_svg_crop_to_the_free_area(self):
+        # A SLAM-like map: a small known room in a sea of unknown cells.
+        rows = ["?" * 200 for _ in range(120)]
+        for y in range(50, 70):
+            rows[y] = "?" * 80 + "@" + "." * 30 + "@" + "?" * 88
+        rows[49] = rows[70] = "?" * 80 + "@" * 32 + "?" * 88
+        yaml = ros_map(self.dir, "slam", rows, 0.05)
+        svg = self.path("slam.svg")
+        rc, out, err = run("paths", yaml, "--start", "85,55", "--goal", "105,65", "--svg", svg)
+        self.assertEqual(rc, 0, err)
+        def area(path):
+            doc = ET.parse(path).getroot()
+            ns = "{http://www.w3.org/2000/svg}"
+            r = next(doc.iter(ns + "clipPath"))[0]
+            return [int(r.get(k)) for k in ("x", "y", "width", "height")], doc
+        box, doc = area(svg)
+        self.assertEqual(box, [0, 0, 200, 120])
+        self.assertIn("cells-unknown", [e.get("class") for e in doc.iter()])
+        # Free cells 81..110 x 50..69, plus a margin of 0.25 m = 5 cells.
+        rc, out, err = run("paths", yaml, "--frame", "world", "--start", "4.275,3.225", "--goal",
+                           "5.275,2.725", "--svg", svg, "--svg-crop", "0.25")
+        self.assertEqual(rc, 0, err)
+        box, doc = area(svg)
+        self.assertEqual(box, [76, 45, 40, 30])
+        self.assertLess(float(doc.get("width")), 1200)
+        # In cells without --frame world.
+        rc, out, err = run("paths", yaml, "--start", "85,55", "--goal", "105,65", "--svg", svg,
+                           "--svg-crop", "0")
+        self.assertEqual(area(svg)[0], [81, 50, 30, 20])
+        self.expect_error(2, ["paths", yaml, "--start", "85,55", "--goal", "105,65",
+                              "--svg-crop", "1"], "--svg-crop needs --svg")
+        self.expect_error(2, ["paths", yaml, "--start", "85,55", "--goal", "105,65", "--svg",
+                              svg, "--svg-crop", "-1"], "--svg-crop must be")
 
 
 def main():

@@ -293,6 +293,10 @@ CASES = [
       "scenario file"),
     C("Scenario", "missing file", B, ["paths", "block.map", "--scen", "none.scen"], 3,
       "taut: none.scen: cannot open file"),
+    C("Scenario", "bad row after the rows `--first` reads (not read: success)",
+      {"block.map": BLOCK,
+       "s.scen": scen([0, "block.map", 7, 5, 0, 2, 6, 2, 6]) + "0\tblock.map\n"},
+      ["paths", "block.map", "--scen", "s.scen", "--first", "1", "--tsv", "o.tsv"], 0, ""),
 
     # ---- graph cache files (--graph) ----
     *g("empty file", b"", "truncated at byte 0 (the header is 48 bytes)"),
@@ -496,6 +500,18 @@ CASES = [
     r("`--frame world` malformed point", {"m.yaml": yaml()},
       "taut: --start: expected X,Y in metres, found 'nan,0'",
       ["paths", "m.yaml", "--frame", "world", "--start", "nan,0", "--goal", "0.1,0.05"], code=2),
+    r("`--avoid` in metres malformed", {"m.yaml": yaml()},
+      "taut: --avoid: expected X0,Y0,X1,Y1 in metres (--frame world), found '0,0,1'",
+      ["paths", "m.yaml", "--frame", "world", "--start", "0.1,0.05", "--goal", "0.1,0.05",
+       "--avoid", "0,0,1"], code=2),
+    r("`--avoid` in metres without an inside", {"m.yaml": yaml()},
+      "taut: --avoid 0,0,0,1: in metres X0 must be below X1 and Y0 below Y1 (a rectangle with an "
+      "inside)", ["paths", "m.yaml", "--frame", "world", "--start", "0.1,0.05", "--goal",
+                  "0.1,0.05", "--avoid", "0,0,0,1"], code=2),
+    r("`--avoid` in metres with a MovingAI map", B,
+      "taut: --frame world needs a map with a world frame (a ROS map_server .yaml); block.map is "
+      "a movingai map", ["paths", "block.map", "--frame", "world", "--start", "1,1", "--goal",
+                         "2,2", "--avoid", "0,0,1,1"], code=2),
 
     # ---- the query: cells ----
     C("Query", "start outside the map", B, Q[:3] + ["7,2"] + Q[4:], 3,
@@ -590,6 +606,10 @@ CASES = [
       "--help)"),
     u("server memory budget zero", ["serve", "block.map", "--max-memory", "0"],
       "taut: --max-memory: Value 0 not in range 1 to 16777216 (see taut --help)"),
+    u("`--svg-crop` without `--svg`", Q + ["--svg-crop", "2"], "taut: --svg-crop needs --svg FILE"),
+    u("`--svg-crop` negative", Q + ["--svg", "a.svg", "--svg-crop=-1"],
+      "taut: --svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame world), "
+      "found -1"),
 ]
 
 GROUPS = ["Map", "Scenario", "Graph", "Answer", "Ros", "Query", "Usage"]

@@ -64,6 +64,17 @@ TEST(MovingAi, ReadsScenarios) {
   EXPECT_NEAR(p[0].optimal_length, 2.41421356, 1e-12);
 }
 
+TEST(MovingAi, ReadsOnlyTheFirstProblemsAskedFor) {
+  const std::string text =
+      "version 1\n0\tB.map\t3\t2\t0\t0\t2\t1\t1\n0\tB.map\t3\t2\t1\t0\t2\t1\t1\nnot a row\n";
+  EXPECT_EQ(io::parse_scenario(text, "s", 2).size(), 2u);
+  EXPECT_EQ(io::parse_scenario(text, "s", 1).size(), 1u);
+  EXPECT_EQ(io::parse_scenario(text, "s", 0).size(), 0u);
+  EXPECT_THROW(io::parse_scenario(text, "s", 3), InputError);
+  EXPECT_THROW(io::parse_scenario(text, "s"), InputError);
+  EXPECT_THROW(io::parse_scenario("version 2\n", "s", 0), InputError);  // the version still counts
+}
+
 TEST(MovingAi, RejectsBadScenarios) {
   EXPECT_THROW(io::parse_scenario("", "s"), InputError);
   EXPECT_THROW(io::parse_scenario("version 2\n", "s"), InputError);

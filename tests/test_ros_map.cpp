@@ -223,6 +223,30 @@ TEST(WorldFrame, EdgesBelongToTheCellAboveAndRight) {
   EXPECT_FALSE(Grid(4, 4).in_bounds(f.to_cell(std::nan(""), 0)));
 }
 
+// --avoid in metres: the smallest cell rectangle covering the world rectangle.
+TEST(WorldFrame, CellsCoveringAWorldRectangle) {
+  const WorldFrame f{0.05, 0, 0, 0, 307};  // the depot's frame
+  // 13 m / 0.05 = 260 and 17 m / 0.05 = 340 (neither exact in binary): cells 260..339; world y
+  // 5..9 m is rows 307 - 180 = 127 .. 307 - 100 - 1 = 206.
+  CellBox b = f.cells_covering(13, 5, 17, 9);
+  EXPECT_EQ((std::vector<int>{b.x0, b.y0, b.x1, b.y1}), (std::vector<int>{260, 127, 339, 206}));
+  // Inside one cell: that cell; across a grid line: both sides.
+  b = f.cells_covering(0.01, 0.01, 0.02, 0.02);
+  EXPECT_EQ((std::vector<int>{b.x0, b.y0, b.x1, b.y1}), (std::vector<int>{0, 306, 0, 306}));
+  b = f.cells_covering(0.04, 0.01, 0.06, 0.02);
+  EXPECT_EQ((std::vector<int>{b.x0, b.x1}), (std::vector<int>{0, 1}));
+  // Far outside: clamped, still a box.
+  b = f.cells_covering(-1e300, -1e300, 1e300, 1e300);
+  EXPECT_FALSE(b.empty());
+  EXPECT_LE(b.x0, 0);
+  EXPECT_GE(b.x1, 604);
+  // Turned by 90 degrees about the origin: the map's columns run along world y, its rows up
+  // along world -x. World x -3..-2, y 4..5 is map x 4..5, 2..3 cells up: row 10 - 3 = 7.
+  const WorldFrame t{1, 0, 0, std::acos(-1.0) / 2, 10};
+  b = t.cells_covering(-3, 4, -2, 5);
+  EXPECT_EQ((std::vector<int>{b.x0, b.y0, b.x1, b.y1}), (std::vector<int>{4, 7, 4, 7}));
+}
+
 TEST(RosMapErrors, YamlErrorsNameKeyAndLine) {
   EXPECT_NE(load_error("bad_syntax.yaml").find("YAML syntax error"), std::string::npos);
   EXPECT_NE(load_error("bad_syntax.yaml").find("bad_syntax.yaml:"), std::string::npos);

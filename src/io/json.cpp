@@ -172,7 +172,9 @@ Json answer_to_json(const AnswerInfo& info) {
     Json waypoints = Json::array();
     for (const Point& q : p.points)
       waypoints.push_back(Json::array({map_unit(q.x), map_unit(q.y)}));
-    Json entry{{"rank", r}, {"length", p.length}, {"waypoints", std::move(waypoints)}};
+    Json entry{{"rank", r}, {"length", p.length}};
+    if (info.frame) entry["length_world"] = round_m(p.length * info.frame->resolution);
+    entry["waypoints"] = std::move(waypoints);
     if (info.frame) {
       Json world = Json::array();
       for (const Point& q : p.points) {
@@ -185,11 +187,15 @@ Json answer_to_json(const AnswerInfo& info) {
   }
   j["paths"] = std::move(paths);
   j["graph"] = Json{{"nodes", info.graph_nodes}, {"edges", info.graph_edges}};
-  if (info.include_timing)
-    j["timing_ms"] = Json{{"graph", round_ms(info.graph_ms)},
-                          {"connect", round_ms(info.result.stats.connect_ms)},
-                          {"search", round_ms(info.result.stats.search_ms)},
-                          {"total", round_ms(info.total_ms)}};
+  if (info.include_timing) {
+    Json t;
+    if (info.map_ms) t["map"] = round_ms(*info.map_ms);
+    t["graph"] = round_ms(info.graph_ms);
+    t["connect"] = round_ms(info.result.stats.connect_ms);
+    t["search"] = round_ms(info.result.stats.search_ms);
+    t["total"] = round_ms(info.total_ms);
+    j["timing_ms"] = std::move(t);
+  }
   // What the search held, which depends on the workspace's history (a server reuses them):
   // left out with the timings, so that the rest is byte-identical for the same query.
   if (info.include_timing)

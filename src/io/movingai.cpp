@@ -201,7 +201,8 @@ std::string format_movingai_map(const Grid& grid) {
   return out;
 }
 
-std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::string& name) {
+std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::string& name,
+                                            size_t max_problems) {
   LineReader lines(text);
   std::string_view line;
   bool have_version = false;
@@ -219,7 +220,7 @@ std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::st
   }
   if (!have_version) throw InputError(name, 0, "empty file: expected 'version 1'");
   std::vector<ScenarioProblem> out;
-  while (lines.next(line)) {
+  while (out.size() < max_problems && lines.next(line)) {
     if (trim(line).empty()) continue;
     std::vector<std::string_view> f;
     size_t pos = 0;
@@ -277,8 +278,9 @@ std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::st
   return out;
 }
 
-std::vector<ScenarioProblem> read_scenario(const std::string& path) {
-  return parse_scenario(read_file_capped(path, kMaxScenarioFileBytes, "a scenario file"), path);
+std::vector<ScenarioProblem> read_scenario(const std::string& path, size_t max_problems) {
+  return parse_scenario(read_file_capped(path, kMaxScenarioFileBytes, "a scenario file"), path,
+                        max_problems);
 }
 
 void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid& grid,

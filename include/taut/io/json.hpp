@@ -30,17 +30,24 @@ struct AnswerInfo {
   QueryResult result;
   size_t graph_nodes = 0;
   size_t graph_edges = 0;
+  /// Reading the map file and inflating it ("map" in "timing_ms"; left out when unset, as by a
+  /// server that loaded its map once).
+  std::optional<double> map_ms;
   double graph_ms = 0;  ///< building or loading the graph
+  /// The whole command or request up to writing the answer: reading the map, the graph, the
+  /// query and the rest (parsing, checks), so at least the sum of the other times.
   double total_ms = 0;
   /// Leave out "timing_ms" and "stats", so that the same query gives byte-identical output.
   bool include_timing = true;
   /// A map with a world frame (ROS maps): the answer also carries "frame" {"resolution",
-  /// "origin": [x, y, yaw]} and, beside every path's "waypoints", "waypoints_world" in metres.
+  /// "origin": [x, y, yaw]} and, beside every path's "length", "length_world" (metres: the
+  /// length times the resolution), and beside its "waypoints", "waypoints_world" in metres.
   std::optional<WorldFrame> frame;
 };
 
 /// @brief The answer object: {"map", "start", "goal", "k", "search", "status", "reachable",
-/// "paths", "graph", "timing_ms", "stats"}: "stats" is {"expansions", "peak_partial_paths",
+/// "paths", "graph", "timing_ms", "stats"}: "timing_ms" is {"map" (when set), "graph",
+/// "connect", "search", "total"}, "stats" is {"expansions", "peak_partial_paths",
 /// "memory_bytes"} of QueryStats. Waypoints are in map units: corners are integers, cell
 /// centres end in .5. Times are rounded to microseconds; world coordinates to nanometres.
 Json answer_to_json(const AnswerInfo& info);

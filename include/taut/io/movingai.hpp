@@ -1,6 +1,8 @@
 // taut/io/movingai.hpp: MovingAI octile maps (.map) and scenario files (.scen).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,10 +56,13 @@ struct ScenarioProblem {
   int line = 0;               ///< line number in the file
 };
 
-/// Parses a scenario file held in memory. Throws InputError.
-std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::string& name);
-/// Reads a scenario file. Throws InputError.
-std::vector<ScenarioProblem> read_scenario(const std::string& path);
+/// Parses a scenario file held in memory: the version line and then at most `max_problems`
+/// problems (lines after them are not looked at). Throws InputError.
+std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::string& name,
+                                            size_t max_problems = SIZE_MAX);
+/// Reads a scenario file (at most `max_problems` problems, as parse_scenario). Throws InputError.
+std::vector<ScenarioProblem> read_scenario(const std::string& path,
+                                           size_t max_problems = SIZE_MAX);
 /// Checks that every problem fits `grid` (declared size, cells in range and free), and, when
 /// `map_name` is not empty, that the map field names it. Throws InputError.
 void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid& grid,
