@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,10 +24,10 @@
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/io/svg.hpp"
-#include "taut/world_frame.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/verify.hpp"
+#include "taut/world_frame.hpp"
 
 #include "serve.hpp"
 
@@ -85,7 +85,8 @@ void take_last(CLI::App* cmd) {
 
 void given_once(const CLI::App& cmd) {
   for (const CLI::Option* opt : cmd.get_options()) {
-    if (opt->get_expected_min() == 0 || opt->get_items_expected_max() > 1) continue;  // flags, --avoid
+    if (opt->get_expected_min() == 0 || opt->get_items_expected_max() > 1)
+      continue;  // flags, --avoid
     if (opt->count() > 1)
       throw UsageError(opt->get_name() + " given " + std::to_string(opt->count()) +
                        " times: give it once");
@@ -528,8 +529,7 @@ std::vector<AvoidRect> avoid_cells(const std::vector<std::string>& avoid, bool w
     const WorldRect w = parse_world_rect(a);
     if (!map) continue;  // checking the syntax only
     const CellBox b = map->frame->cells_covering(w.x0, w.y0, w.x1, w.y1);
-    if (b.empty())
-      throw UsageError("--avoid " + a + " m covers no cell of " + map->path);
+    if (b.empty()) throw UsageError("--avoid " + a + " m covers no cell of " + map->path);
     out.push_back({b.x0, b.y0, b.x1, b.y1});
   }
   return out;
@@ -568,8 +568,10 @@ void validate_paths_usage(const PathsCommand& c) {
       throw UsageError("Could not convert: --max-partial = " + text + " (see taut --help)");
   }
   if (c.max_partial < 0)
-    throw UsageError("--max-partial must be 0 (none) or a positive number of partial paths, "
-                     "found " + std::to_string(c.max_partial));
+    throw UsageError(
+        "--max-partial must be 0 (none) or a positive number of partial paths, "
+        "found " +
+        std::to_string(c.max_partial));
   if (c.cmd->count("--max-turn") && !(c.max_turn > 0 && c.max_turn <= 180))
     throw UsageError("--max-turn must be in (0, 180] degrees, found " + format("%g", c.max_turn));
   if (c.cmd->count("--max-length-ratio") && !(c.max_length_ratio >= 1))
@@ -601,8 +603,10 @@ void validate_paths_usage(const PathsCommand& c) {
   if (c.cmd->count("--svg-crop")) {
     if (c.svg.empty()) throw UsageError("--svg-crop needs --svg FILE");
     if (!(c.svg_crop >= 0 && c.svg_crop <= 1e6))
-      throw UsageError("--svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame "
-                       "world), found " + format("%g", c.svg_crop));
+      throw UsageError(
+          "--svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame "
+          "world), found " +
+          format("%g", c.svg_crop));
   }
 }
 
@@ -654,8 +658,9 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
   const bool progress = isatty(STDERR_FILENO) && !(rows.to_stdout() && isatty(STDOUT_FILENO));
   const auto t_batch = Clock::now();
   Workspace workspace;
-  rows.row("id\tstart\tgoal\tk\tpaths\tstatus\tshortest\tlongest\tconnect_ms\tsearch_ms"
-           "\ttotal_ms\texpansions\n");
+  rows.row(
+      "id\tstart\tgoal\tk\tpaths\tstatus\tshortest\tlongest\tconnect_ms\tsearch_ms"
+      "\ttotal_ms\texpansions\n");
   size_t with_paths = 0;
   double total = 0;
   for (size_t i = 0; i < problems.size(); ++i) {
@@ -670,12 +675,12 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
              std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) + "\t" +
              (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
              (r.paths.empty() ? "-" : format("%.6f", r.paths.back().length)) + "\t" +
-             format("%.3f", r.stats.connect_ms) + "\t" + format("%.3f", r.stats.search_ms) +
-             "\t" + format("%.3f", ms) + "\t" + std::to_string(r.stats.expansions) + "\n");
+             format("%.3f", r.stats.connect_ms) + "\t" + format("%.3f", r.stats.search_ms) + "\t" +
+             format("%.3f", ms) + "\t" + std::to_string(r.stats.expansions) + "\n");
     if (progress)
-      std::cerr << "\rtaut: " << (i + 1) << "/" << problems.size() << " problems, "
-                << with_paths << " with paths, " << format("%.1f", ms_since(t_batch) / 1000)
-                << " s" << std::flush;
+      std::cerr << "\rtaut: " << (i + 1) << "/" << problems.size() << " problems, " << with_paths
+                << " with paths, " << format("%.1f", ms_since(t_batch) / 1000) << " s"
+                << std::flush;
   }
   if (progress) std::cerr << "\n";
   rows.close();
@@ -756,7 +761,8 @@ int run_paths(const PathsCommand& c) {
               << format("%.3f", r.stats.connect_ms + r.stats.search_ms) << " ms\n";
     if (!r.reachable) std::cout << "no path: the goal lies in another free region than the start\n";
     if (!r.paths.empty())
-      std::cout << (map.frame ? "rank  length      metres      bends\n" : "rank  length      bends\n");
+      std::cout << (map.frame ? "rank  length      metres      bends\n"
+                              : "rank  length      bends\n");
     for (size_t i = 0; i < r.paths.size(); ++i) {
       char line[128];
       const size_t bends = r.paths[i].points.size() >= 2 ? r.paths[i].points.size() - 2 : 0;

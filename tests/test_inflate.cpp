@@ -99,11 +99,11 @@ TEST(Inflate, ClearanceBetweenSquares) {
   Grid g(9, 9);
   g.set_blocked(4, 4, true);
   EXPECT_EQ(inflate(g, 0.01).blocked_count(), 9);
-  EXPECT_EQ(inflate(g, 1).blocked_count(), 9);     // a gap of exactly 1 is allowed
+  EXPECT_EQ(inflate(g, 1).blocked_count(), 9);      // a gap of exactly 1 is allowed
   EXPECT_EQ(inflate(g, 1.01).blocked_count(), 21);  // gaps (1, 0): a 5x5 square less its corners
   EXPECT_EQ(inflate(g, 1.5).blocked_count(), 25);   // and the gap (1, 1)
   EXPECT_EQ(inflate(g, 2).blocked_count(), 25);
-  EXPECT_EQ(inflate(g, 2.5).blocked_count(), 45);   // gaps (2, 0), (2, 1): 7x7 less 4 corners
+  EXPECT_EQ(inflate(g, 2.5).blocked_count(), 45);  // gaps (2, 0), (2, 1): 7x7 less 4 corners
   EXPECT_EQ(inflate(g, 0), g);
   EXPECT_THROW(inflate(g, -0.5), std::invalid_argument);
   EXPECT_THROW(inflate(g, std::numeric_limits<double>::infinity()), std::invalid_argument);
@@ -126,8 +126,7 @@ TEST(Inflate, OutsideOfTheMapDoesNotInflate) {
 }
 
 TEST(Inflate, MatchesBruteForceOnRandomMaps) {
-  const double radii[] = {0.5,         1,   1.2, std::sqrt(2.0), 1.5, 2,
-                          std::sqrt(5.0), 2.5, 3,   3.7,            6,   40};
+  const double radii[] = {0.5, 1, 1.2, std::sqrt(2.0), 1.5, 2, std::sqrt(5.0), 2.5, 3, 3.7, 6, 40};
   for (unsigned seed = 0; seed < 12; ++seed) {
     const int w = 5 + static_cast<int>(seed * 7 % 31), h = 3 + static_cast<int>(seed * 5 % 23);
     const double density = seed % 3 == 0 ? 0.02 : (seed % 3 == 1 ? 0.1 : 0.4);
@@ -269,12 +268,12 @@ void cells_near_segment(const Grid& obstacles, Point p, Point q, int reach, F&& 
 
 // The checker itself: a segment along an obstacle is at distance 0, one a cell away at 1.
 TEST(Clearance, CheckerIsExact) {
-  const SquaredBound one{4, 1};  // R = 1 cell: (2R)^2 = 4
+  const SquaredBound one{4, 1};                           // R = 1 cell: (2R)^2 = 4
   EXPECT_FALSE(far_enough({0, 0}, {10, 0}, 2, 0, one));   // slides along the top edge
   EXPECT_TRUE(far_enough({0, -2}, {10, -2}, 2, 0, one));  // one cell above
   EXPECT_FALSE(far_enough({0, -1}, {10, -1}, 2, 0, one));
   EXPECT_FALSE(far_enough({2, 0}, {6, -4}, 1, 0, one));  // starts at the corner (1, 0)
-  EXPECT_FALSE(far_enough({-2, 3}, {9, 3}, 1, 1, one));           // crosses the square
+  EXPECT_FALSE(far_enough({-2, 3}, {9, 3}, 1, 1, one));  // crosses the square
   // The corner (4, 4) of cell (1, 1) in doubled units is at distance sqrt(2) * 2 from (6, 6)...
   EXPECT_TRUE(far_enough({6, 6}, {6, 6}, 1, 1, {8, 1}));
   EXPECT_FALSE(far_enough({6, 6}, {6, 6}, 1, 1, {9, 1}));
@@ -316,24 +315,23 @@ TEST(Clearance, RandomMapsEveryPathKeepsR) {
 // cell blocked in the map as read (occupied, and unknown: blocked by default).
 struct RosCase {
   const char* yaml;
-  double resolution;   // metres per cell, as the YAML says
-  long long r_num;     // R in cells = r_num / r_den
+  double resolution;  // metres per cell, as the YAML says
+  long long r_num;    // R in cells = r_num / r_den
   long long r_den;
 };
 
 TEST(Clearance, RealRosMapsEveryPathKeepsR) {
   const RosCase cases[] = {
-      {"depot.yaml", 0.05, 4, 1},            // 0.2 m: the Nav2 depot
-      {"depot.yaml", 0.05, 12, 5},           // 0.12 m = 2.4 cells
-      {"warehouse.yaml", 0.03, 5, 1},        // 0.15 m
-      {"willow-full-0.05.yaml", 0.05, 5, 1}, // 0.25 m
+      {"depot.yaml", 0.05, 4, 1},             // 0.2 m: the Nav2 depot
+      {"depot.yaml", 0.05, 12, 5},            // 0.12 m = 2.4 cells
+      {"warehouse.yaml", 0.03, 5, 1},         // 0.15 m
+      {"willow-full-0.05.yaml", 0.05, 5, 1},  // 0.25 m
   };
   const int ks[] = {1, 5, 20};
   for (const RosCase& c : cases) {
     io::MapLoadOptions o;
     o.inflate = double(c.r_num) / double(c.r_den) * c.resolution;
-    const io::LoadedMap map =
-        io::load_map(std::string(TAUT_DATA_DIR) + "/ros/" + c.yaml, o);
+    const io::LoadedMap map = io::load_map(std::string(TAUT_DATA_DIR) + "/ros/" + c.yaml, o);
     const Grid& obstacles = map.grid_as_read();
     ASSERT_GT(map.grid.blocked_count(), obstacles.blocked_count()) << c.yaml;
     const TangentGraph graph = TangentGraph::build(map.grid);
@@ -363,8 +361,8 @@ TEST(Clearance, RealRosMapsEveryPathKeepsR) {
     }
     EXPECT_GE(queries, 3) << c.yaml;
     EXPECT_GE(checked_paths, size_t(queries)) << c.yaml;
-    std::printf("%s, R = %lld/%lld cells: %d queries, %zu paths kept R\n", c.yaml, c.r_num,
-                c.r_den, queries, checked_paths);
+    std::printf("%s, R = %lld/%lld cells: %d queries, %zu paths kept R\n", c.yaml, c.r_num, c.r_den,
+                queries, checked_paths);
   }
 }
 

@@ -164,8 +164,8 @@ std::string answer_to_svg(const Grid& grid, Cell start, Cell goal, const std::ve
       while (e <= box.x1 && kind(e, y) == k) ++e;
       if (k != kFree) {
         present[k] = true;
-        append(runs[k], {"M", std::to_string(x), " ", std::to_string(y), "h",
-                         std::to_string(e - x), "v1h-", std::to_string(e - x), "z"});
+        append(runs[k], {"M", std::to_string(x), " ", std::to_string(y), "h", std::to_string(e - x),
+                         "v1h-", std::to_string(e - x), "z"});
       }
       x = e;
     }
@@ -195,10 +195,11 @@ std::string answer_to_svg(const Grid& grid, Cell start, Cell goal, const std::ve
   out += "<g clip-path=\"url(#map-area)\">\n";
   for (const CellKind k : {kUnknownFree, kInflated, kUnknownBlocked, kObstacle})
     if (present[k])
-      out += std::string("<path class=\"cells-") + (k == kObstacle         ? "occupied"
-                                                    : k == kUnknownBlocked ? "unknown"
-                                                    : k == kInflated       ? "inflated"
-                                                                           : "unknown-free") +
+      out += std::string("<path class=\"cells-") +
+             (k == kObstacle         ? "occupied"
+              : k == kUnknownBlocked ? "unknown"
+              : k == kInflated       ? "inflated"
+                                     : "unknown-free") +
              "\" fill=\"" + kKindStyles[k].colour + "\" shape-rendering=\"crispEdges\" d=\"" +
              runs[k] + "\"/>\n";
 
@@ -215,11 +216,11 @@ std::string answer_to_svg(const Grid& grid, Cell start, Cell goal, const std::ve
 
   // Keep-out rectangles: the cells' union, red and dashed.
   for (const AvoidRect& r : options.avoid)
-    out += "<rect class=\"avoid\" x=\"" + std::to_string(r.x0) + "\" y=\"" +
-           std::to_string(r.y0) + "\" width=\"" + std::to_string(int64_t{r.x1} - r.x0 + 1) +
-           "\" height=\"" + std::to_string(int64_t{r.y1} - r.y0 + 1) +
-           "\" fill=\"#e03030\" fill-opacity=\"0.12\" stroke=\"#c00000\" stroke-width=\"" + px(1.5) +
-           "\" stroke-dasharray=\"" + px(5) + " " + px(3) + "\"/>\n";
+    out += "<rect class=\"avoid\" x=\"" + std::to_string(r.x0) + "\" y=\"" + std::to_string(r.y0) +
+           "\" width=\"" + std::to_string(int64_t{r.x1} - r.x0 + 1) + "\" height=\"" +
+           std::to_string(int64_t{r.y1} - r.y0 + 1) +
+           "\" fill=\"#e03030\" fill-opacity=\"0.12\" stroke=\"#c00000\" stroke-width=\"" +
+           px(1.5) + "\" stroke-dasharray=\"" + px(5) + " " + px(3) + "\"/>\n";
 
   auto length_text = [&](double cells) {
     char buf[64];
@@ -285,7 +286,8 @@ std::string answer_to_svg(const Grid& grid, Cell start, Cell goal, const std::ve
            "</text>\n";
   };
   auto end_text = [&](const char* what, Cell c) {
-    std::string t = std::string(what) + " (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+    std::string t =
+        std::string(what) + " (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
     if (world) {
       const WorldPoint p = options.frame->cell_centre(c);
       char buf[64];
@@ -305,7 +307,9 @@ std::string answer_to_svg(const Grid& grid, Cell start, Cell goal, const std::ve
   text(lx + 24, end_text("goal", goal));
   ly += line_h;
   text(lx, std::to_string(paths.size()) + (paths.size() == 1 ? " path" : " paths") +
-               (paths.empty() ? "" : world ? ", rank: length in metres" : ", rank: length"));
+               (paths.empty() ? ""
+                : world       ? ", rank: length in metres"
+                              : ", rank: length"));
   for (size_t r = 0; r < listed; ++r) {
     ly += line_h;
     out += "<line x1=\"" + num(lx) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(lx + 18) +

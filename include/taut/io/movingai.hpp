@@ -61,8 +61,7 @@ struct ScenarioProblem {
 std::vector<ScenarioProblem> parse_scenario(std::string_view text, const std::string& name,
                                             size_t max_problems = SIZE_MAX);
 /// Reads a scenario file (at most `max_problems` problems, as parse_scenario). Throws InputError.
-std::vector<ScenarioProblem> read_scenario(const std::string& path,
-                                           size_t max_problems = SIZE_MAX);
+std::vector<ScenarioProblem> read_scenario(const std::string& path, size_t max_problems = SIZE_MAX);
 /// Checks that every problem fits `grid` (declared size, cells in range and free), and, when
 /// `map_name` is not empty, that the map field names it. Throws InputError.
 void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid& grid,
