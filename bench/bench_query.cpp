@@ -150,7 +150,7 @@ int paper_mean(int k, int count, int reps) {
 // Prints the percentiles of the query time (connect + search) per K, the status counts, the
 // slowest maps and the slowest queries.
 int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
-           const std::string& only) {
+           const std::string& only, const char* rows_tsv) {
   namespace fs = std::filesystem;
   const std::string dir = TAUT_DATA_DIR;
   struct Problem {
@@ -188,7 +188,7 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
     int k;
     taut::Status status;
     size_t paths;
-    uint64_t bounds;
+    uint64_t bounds, bound_steps, expansions;
   };
   std::map<int, std::vector<Row>> rows;
   for (auto& [name, problems] : by_map) {
@@ -225,7 +225,8 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
         rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, r.status, r.paths.size(),
-                           r.stats.simple_bounds});
+                           r.stats.simple_bounds, r.stats.simple_bound_steps,
+                           r.stats.expansions});
       }
   }
   auto pct = [](const std::vector<double>& v, double q) {
@@ -247,6 +248,25 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
     std::printf("%d\t%zu\t%zu\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\n", k, rs.size(), reached,
                 exhausted, other, pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
   }
+  // Every query, for a comparison of two runs query by query (bench/compare_robust.py).
+  if (rows_tsv) {
+    std::FILE* f = std::fopen(rows_tsv, "wx");  // a new file only
+    if (!f) {
+      std::fprintf(stderr, "bench_query: cannot create %s (it must not exist)\n", rows_tsv);
+      return 1;
+    }
+    std::fprintf(f,
+                 "map\tproblem\tstart\tgoal\tk\tstatus\tpaths\tbounds\tbound_steps\texpansions\t"
+                 "ms\n");
+    for (const auto& [k, rs] : rows)
+      for (const Row& r : rs)
+        std::fprintf(f, "%s\t%s\t%d,%d\t%d,%d\t%d\t%s\t%zu\t%llu\t%llu\t%llu\t%.3f\n",
+                     r.map.c_str(), r.origin.c_str(), r.start.x, r.start.y, r.goal.x, r.goal.y, k,
+                     std::string(taut::to_string(r.status)).c_str(), r.paths,
+                     (unsigned long long)r.bounds, (unsigned long long)r.bound_steps,
+                     (unsigned long long)r.expansions, r.ms);
+    std::fclose(f);
+  }
   for (auto& [k, rs] : rows) {
     std::sort(rs.begin(), rs.end(), [](const Row& a, const Row& b) { return a.ms > b.ms; });
     std::printf("# slowest at K=%d\nmap\tproblem\tstart\tgoal\tstatus\tpaths\tbounds\tms\n", k);
@@ -266,12 +286,13 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--robust") == 0) {
-      // --robust [MAP_SUBSTRING [TIME_LIMIT_MS [SHORTEST [PAIRS]]]]
+      // --robust [MAP_SUBSTRING [TIME_LIMIT_MS [SHORTEST [PAIRS [ROWS_TSV]]]]]
       const std::string only = i + 1 < argc ? argv[i + 1] : "";
       const double limit = i + 2 < argc ? std::atof(argv[i + 2]) : 1000;
       const int shortest = i + 3 < argc ? std::atoi(argv[i + 3]) : 50;
       const int pairs = i + 4 < argc ? std::atoi(argv[i + 4]) : 20;
-      return robust({2, 10, 100}, shortest, pairs, limit > 0 ? limit : 1000, only);
+      const char* rows = i + 5 < argc ? argv[i + 5] : nullptr;
+      return robust({2, 10, 100}, shortest, pairs, limit > 0 ? limit : 1000, only, rows);
     }
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--paper-mean") == 0) {

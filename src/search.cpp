@@ -62,6 +62,11 @@ constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
+// A path whose edge the heuristic has not settled yet waits for it this many edges of the
+// backward search (a dead end's edge, whose h is infinite, may wait for the whole map); past
+// that, its simplicity-aware bound is tried, and again each time it has waited 4x longer (as the
+// bound's own budget grows: neither search does much more than the other).
+constexpr uint64_t kAdvanceSteps = 4096;
 // PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
 constexpr uint32_t kMaxDepth = (1u << 24) - 1;
 
@@ -387,10 +392,11 @@ struct Workspace::Impl {
   };
   SegmentBins bound_bins;
   std::vector<uint32_t> jumps;  // per partial path deeper than kFlatDepth: Search::jump
-  // Its reachability search back from the goal over nodes: a stamp per node and a queue.
+  // Its reachability searches over nodes, back from the goal and forward from the path's end:
+  // a stamp per node (two a bound: one a side) and a queue each.
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
-  std::vector<NodeId> bound_back;
+  std::vector<NodeId> bound_back, bound_fwd;
   // Witnesses: the continuation an exact bound found, as edges ending with kGoal, in one pool;
   // per partial path the witness of its bound (or the rest of its parent's) and its length.
   struct Witness {
@@ -399,6 +405,9 @@ struct Workspace::Impl {
   };
   std::vector<uint32_t> witness_pool;
   std::unordered_map<uint32_t, Witness> witness_of;
+  // Per partial path queued again for its edge's h: the backward search's edges since its last
+  // bound (Search::advance).
+  std::unordered_map<uint32_t, uint64_t> waited;
 };
 
 Workspace::Workspace() : impl_(std::make_unique<Impl>()) {}
@@ -504,9 +513,11 @@ class Search {
   [[gnu::always_inline]] inline double best_h(EdgeId e, NodeId w) const;
   double straight_h(NodeId w) const { return map_length(g_.node(w).point(), t_); }
   double from_start(NodeId w) const { return map_length(s_, g_.node(w).point()); }
-  // Runs the backward search until e (into w) is settled or its lower bound passes `need`
-  // (always one step at least); false when the budget stopped it.
-  bool advance(EdgeId e, NodeId w, double need);
+  // Runs the backward search until e (into w) is settled, or its lower bound passes `need`, or
+  // it has taken `cap` edges (always one step at least), adding the edges it took to *steps;
+  // false when the budget stopped it.
+  bool advance(EdgeId e, NodeId w, double need, uint64_t* steps = nullptr,
+               uint64_t cap = ~uint64_t{0});
   bool backward_step();
   // Every edge not settled has key h + |start w| at least this.
   double frontier() const { return RadixHeap::value_of(ws_.backward.last()); }
@@ -639,11 +650,13 @@ bool Search::backward_step() {
   return false;
 }
 
-bool Search::advance(EdgeId e, NodeId w, double need) {
+bool Search::advance(EdgeId e, NodeId w, double need, uint64_t* steps, uint64_t cap) {
   const double limit = need + from_start(w);
+  uint64_t n = 0;
   do {
     if (!backward_step()) return !stopped_;
-  } while (!ws_.h.settled(e) && frontier() <= limit);
+  } while (!ws_.h.settled(e) && frontier() <= limit && ++n < cap);
+  if (steps) *steps += n + 1;
   return true;
 }
 
@@ -820,36 +833,47 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), y);
     }
   }
-  // Alongside, one step each, a search back from the goal over nodes and segments that miss the
-  // path, ignoring tautness: when it runs out before reaching v, the path and the obstacles
-  // separate v from the goal and no continuation exists (the side of the goal may be far smaller
-  // than the side of v, which the A* would have to exhaust).
+  // Alongside, one step each, a search back from the goal and one forward from v, over nodes
+  // and segments that miss the path, ignoring tautness (so each reaches at least what a taut
+  // continuation can): when either runs out before they meet, the path and the obstacles
+  // separate v from the goal and no continuation exists. Whichever side is smaller decides,
+  // where the A* would have to exhaust v's side edge by edge.
   auto& seen = ws_.bound_node_seen;
   auto& back = ws_.bound_back;
+  auto& fwd = ws_.bound_fwd;
   if (seen.size() < g_.node_count()) {
     seen.assign(g_.node_count(), 0);
     ws_.bound_node_stamp = 0;
   }
-  if (++ws_.bound_node_stamp == 0) {
+  if (ws_.bound_node_stamp > UINT32_MAX - 2) {
     std::fill(seen.begin(), seen.end(), 0);
-    ws_.bound_node_stamp = 1;
+    ws_.bound_node_stamp = 0;
   }
-  const uint32_t stamp = ws_.bound_node_stamp;
+  const uint32_t stamp = ws_.bound_node_stamp + 1, fstamp = stamp + 1;  // back, forward
+  ws_.bound_node_stamp = fstamp;
   back.clear();
-  size_t seeds = 0, head = 0;
-  bool backward = true;  // false once it reached v
-  // Marks node n reached; true when it is v (the search back is then over).
+  fwd.clear();
+  size_t seeds = 0, head = 0, fhead = 0;
+  bool apart = true;  // false once the two searches met
+  // Marks node n reached from the goal; false when the forward search has it (they met).
   auto reach = [&](NodeId n) {
-    if (n == v) {
-      backward = false;
-      return true;
-    }
+    if (seen[n] == fstamp) return apart = false;
     seen[n] = stamp;
     back.push_back(n);
-    return false;
+    return true;
   };
+  // Marks node n reached from v; false when it meets the search back or sees the goal.
+  auto reach_fwd = [&](NodeId n) {
+    if (seen[n] == stamp ||
+        (ws_.sees_goal[n] && !touches(g_.node(n).point(), t_, n == v)))
+      return apart = false;
+    seen[n] = fstamp;
+    fwd.push_back(n);
+    return true;
+  };
+  reach_fwd(v);
+  // Each returns false when its side is exhausted while they are apart.
   auto back_step = [&] {
-    // Returns false when the goal's side is exhausted without meeting v.
     while (seeds < ws_.goal_nodes.size()) {
       const NodeId b = ws_.goal_nodes[seeds++];
       if (seen[b] == stamp || touches(g_.node(b).point(), t_, b == v)) continue;
@@ -861,13 +885,24 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     for (EdgeId z = g_.first_edge(a); z < g_.end_edge(a); ++z) {
       const NodeId c = g_.target(z);
       if (seen[c] == stamp || blocked(g_.reverse(z), c, g_.node(c).point())) continue;
-      if (reach(c)) return true;
+      if (!reach(c)) return true;
+    }
+    return true;
+  };
+  auto fwd_step = [&] {
+    if (fhead == fwd.size()) return false;
+    const NodeId a = fwd[fhead++];
+    const Point pa = g_.node(a).point();
+    for (EdgeId z = g_.first_edge(a); z < g_.end_edge(a); ++z) {
+      const NodeId c = g_.target(z);
+      if (seen[c] == fstamp || blocked(z, a, pa)) continue;
+      if (!reach_fwd(c)) return true;
     }
     return true;
   };
   for (uint64_t pops = 0; !open.empty(); ++pops) {
     // The search back starts once the A* has not finished within its first budget.
-    if (backward && pops >= kBoundBudget && !back_step()) return kInf;
+    if (apart && pops >= kBoundBudget && (!back_step() || (apart && !fwd_step()))) return kInf;
     if ((pops & 63) == 63 && stop_now()) return floor;
     const RadixHeap::Entry top = open.pop();
     // Every key left is at least this one. Stop early only with a raise in hand.
@@ -956,7 +991,9 @@ size_t Search::memory_bytes() const {
          ws_.layer.size() * sizeof(uint32_t) + ws_.h.bytes() + ws_.bound.bytes() +
          ws_.witness_pool.size() * sizeof(uint32_t) +
          ws_.witness_of.size() * (sizeof(Workspace::Impl::Witness) + 2 * sizeof(void*)) +
-         (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t));
+         ws_.waited.size() * (sizeof(uint64_t) + 3 * sizeof(void*)) +
+         (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
+         (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId);
 }
 
 bool Search::stop_slow() {
@@ -1052,16 +1089,42 @@ void Search::best_first() {
     // the end first: equal f, smaller id first). Complete paths have no in-edge and an exact f.
     if (pp.in_edge != kNone) {
       const EdgeId e = pp.in_edge;
-      if (!ws_.h.settled(e)) {
-        if (!advance(e, pp.vertex, RadixHeap::value_of(entry.key) - pp.g)) return;
+      if (!ws_.h.settled(e) && pp.level != kExact) {
+        const double need = RadixHeap::value_of(entry.key) - pp.g;
+        uint64_t spent = 0;
+        if (!advance(e, pp.vertex, need, &spent, kAdvanceSteps)) return;
         const double h = h_of(e, pp.vertex);
-        if (h != kInf) open.push(RadixHeap::key_of(pp.g + h), top);
+        if (h == kInf) continue;
+        // Only a path that waits long is remembered.
+        auto it = ws_.waited.find(top);
+        if (it == ws_.waited.end() && spent >= kAdvanceSteps / 64 && !ws_.h.settled(e))
+          it = ws_.waited.emplace(top, 0).first;
+        if (it != ws_.waited.end() &&
+            (it->second += spent) >= kAdvanceSteps << (2 * std::min<uint32_t>(pp.level, 20)) &&
+            !ws_.h.settled(e)) {
+          it->second = 0;
+          // Still a long way to go: the bound may show the path dead (a pocket the path has
+          // closed), or raise it, at a cost that does not grow with the map.
+          set_box(top);
+          bool exact = false;
+          const uint32_t level = pp.level;
+          const double b = simple_bound(top, RadixHeap::value_of(entry.key),
+                                        kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
+          if (stopped_) return;
+          if (b == kInf) continue;
+          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
+          open.push(RadixHeap::key_of(std::max(b, pp.g + h)), top);
+          continue;
+        }
+        open.push(RadixHeap::key_of(pp.g + h), top);
         continue;
       }
-      const uint64_t exact = RadixHeap::key_of(pp.g + ws_.h.h(e));
-      if (exact > entry.key) {
-        open.push(exact, top);
-        continue;
+      if (ws_.h.settled(e)) {
+        const uint64_t exact = RadixHeap::key_of(pp.g + ws_.h.h(e));
+        if (exact > entry.key) {
+          open.push(exact, top);
+          continue;
+        }
       }
     }
     if (!simple_after(pp.parent, pp.at())) continue;
@@ -1205,6 +1268,7 @@ void Search::run() {
   ws_.jumps.clear();
   ws_.witness_pool.clear();
   ws_.witness_of.clear();
+  ws_.waited.clear();
   ws_.heap.clear();
   ws_.secondary.clear();
   if (stopped_) return;  // the budget ran out in connect(); the status says which
