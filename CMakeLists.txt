@@ -51,8 +51,6 @@ add_library(taut
   src/io/map_loader.cpp
   src/io/json.cpp
   src/io/svg.cpp
-  src/baselines/hastar.cpp
-  src/baselines/rhcf.cpp
 )
 add_library(taut::taut ALIAS taut)
 target_include_directories(taut PUBLIC
@@ -70,6 +68,16 @@ find_library(TAUT_SPNG_LIBRARY NAMES spng REQUIRED)
 find_path(TAUT_SPNG_INCLUDE_DIR spng.h REQUIRED)
 target_include_directories(taut PRIVATE ${TAUT_SPNG_INCLUDE_DIR})
 target_link_libraries(taut PRIVATE yaml-cpp ${TAUT_SPNG_LIBRARY})
+
+# ---- the paper's baselines (HA*, HTheta*, RHCF): for the tests and the benchmarks only ----
+# Neither installed nor part of the public headers: their headers are next to their sources and
+# included as "baselines/NAME.hpp".
+if(TAUT_BUILD_TESTS OR TAUT_BUILD_BENCH)
+  add_library(taut_baselines STATIC src/baselines/hastar.cpp src/baselines/rhcf.cpp)
+  target_include_directories(taut_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(taut_baselines PRIVATE -Wall -Wextra)
+  target_link_libraries(taut_baselines PUBLIC taut)
+endif()
 
 # ---- the command-line program ----
 find_package(CLI11 CONFIG REQUIRED)

@@ -13,7 +13,7 @@ target_compile_definitions(bench_graph_file PRIVATE TAUT_DATA_DIR="${PROJECT_SOU
 # ---- taut-bench: the paper's evaluation (runs, Table I, summary and figures) ----
 find_package(CLI11 CONFIG REQUIRED)
 add_library(taut_benchlib STATIC bench_lib.cpp summary.cpp)
-target_link_libraries(taut_benchlib PUBLIC taut)
+target_link_libraries(taut_benchlib PUBLIC taut taut_baselines)
 target_include_directories(taut_benchlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(taut_benchlib PRIVATE TAUT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_compile_options(taut_benchlib PRIVATE -Wall -Wextra)

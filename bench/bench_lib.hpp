@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "taut/baselines/hastar.hpp"
-#include "taut/baselines/rhcf.hpp"
+#include "baselines/hastar.hpp"
+#include "baselines/rhcf.hpp"
 #include "taut/geometry.hpp"
 #include "taut/grid.hpp"
 #include "taut/homotopy.hpp"

@@ -33,6 +33,9 @@ foreach(t IN LISTS TAUT_TESTS)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The paper's baselines (taut_baselines, not part of libtaut).
+target_link_libraries(test_baselines PRIVATE taut_baselines)
+
 # ---- the viewer: its API through an HTTP client, and the page in headless Chromium ----
 target_link_libraries(test_server PRIVATE taut_server PkgConfig::HTTPLIB)
 find_program(TAUT_NODE node)

@@ -11,9 +11,9 @@
 #include <random>
 #include <set>
 
+#include "baselines/hastar.hpp"
+#include "baselines/rhcf.hpp"
 #include "reference.hpp"
-#include "taut/baselines/hastar.hpp"
-#include "taut/baselines/rhcf.hpp"
 #include "taut/geometry.hpp"
 #include "taut/homotopy.hpp"
 #include "taut/io/movingai.hpp"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "taut/baselines/options.hpp"
+#include "options.hpp"
 #include "taut/geometry.hpp"
 #include "taut/grid.hpp"
 #include "taut/path.hpp"

@@ -1,5 +1,5 @@
 // hastar.cpp: HA* and HTheta* over (cell, word id) states, with a flat state hash table.
-#include "taut/baselines/hastar.hpp"
+#include "hastar.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// taut/baselines/hastar.hpp: HA* and HTheta*, A* and Theta* over (cell, homotopy word) states.
+// baselines/hastar.hpp: HA* and HTheta*, A* and Theta* over (cell, homotopy word) states.
 //
 // After Bhattacharya, Kumar, Likhachev, "Search-based path planning with homotopy class
 // constraints" (AAAI 2010), with the exact ray-crossing word of HomotopyWords as the H-signature.
@@ -11,7 +11,7 @@
 
 #include <memory>
 
-#include "taut/baselines/options.hpp"
+#include "options.hpp"
 #include "taut/grid.hpp"
 #include "taut/search.hpp"
 

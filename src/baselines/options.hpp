@@ -1,4 +1,4 @@
-// taut/baselines/options.hpp: what the baseline searches are asked for, and their budgets.
+// baselines/options.hpp: what the baseline searches are asked for, and their budgets.
 //
 // The baselines are the methods the paper compares against (its Section V): HA* and HTheta*
 // (Bhattacharya, Kumar, Likhachev: "Search-based path planning with homotopy class constraints")

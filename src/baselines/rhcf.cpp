@@ -1,5 +1,5 @@
 // rhcf.cpp: the brushfire Voronoi graph of the obstacle components and RHCF's random walks.
-#include "taut/baselines/rhcf.hpp"
+#include "rhcf.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// taut/baselines/rhcf.hpp: RHCF, random walks on a Voronoi graph for distinct homotopy classes.
+// baselines/rhcf.hpp: RHCF, random walks on a Voronoi graph for distinct homotopy classes.
 //
 // After RHCF (Palmieri et al., as compared in the paper: random walks on a Voronoi graph, edge
 // weights discounted after use). The graph is the generalised Voronoi diagram of the obstacle
@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <memory>
 
-#include "taut/baselines/options.hpp"
+#include "options.hpp"
 #include "taut/grid.hpp"
 #include "taut/search.hpp"
 
