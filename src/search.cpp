@@ -397,6 +397,16 @@ struct Workspace::Impl {
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
   std::vector<NodeId> bound_back, bound_fwd;
+  // Dead regions: when a bound's A* runs out, the edges it took (sorted), the edges it could not
+  // take because they touch the path (walls), and the edges it took whose finish at the goal
+  // touches the path. Another path whose last edge lies in the region and which touches every
+  // wall and finish too is dead without a search (Search::in_dead_region). The last few kept.
+  struct DeadRegion {
+    std::vector<uint32_t> edges, walls, finishes;
+  };
+  std::array<DeadRegion, 8> dead_regions;
+  size_t dead_regions_used = 0, dead_region_next = 0;
+  std::vector<uint32_t> bound_taken, bound_walls, bound_finishes;  // of the current bound
   // Witnesses: the continuation an exact bound found, as edges ending with kGoal, in one pool;
   // per partial path the witness of its bound (or the rest of its parent's) and its length.
   struct Witness {
@@ -466,6 +476,7 @@ class Search {
   // left (no simple completion exists), or, once it has taken `budget` edges, the first key
   // taken above `floor` (a raised lower bound).
   double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
+  void remember_dead_region();
   // Has the budget run out (Budget)? The clock is read and the memory counted every 32 calls
   // (a few hundred partial paths, tens of kilobytes, can come between two counts).
   bool stop_now() {
@@ -479,6 +490,14 @@ class Search {
   [[gnu::noinline]] bool stop_slow();
   // What the query holds beyond the graph: partial paths, queues, per-edge and per-node arrays.
   size_t memory_bytes() const;
+  size_t dead_region_bytes() const {
+    size_t n = ws_.bound_taken.size() + ws_.bound_walls.size() + ws_.bound_finishes.size();
+    for (size_t i = 0; i < ws_.dead_regions_used; ++i) {
+      const auto& r = ws_.dead_regions[i];
+      n += r.edges.size() + r.walls.size() + r.finishes.size();
+    }
+    return n * sizeof(uint32_t);
+  }
   // A partial path one segment longer than parent (kNone: from the start) ending at vertex.
   [[gnu::always_inline]] inline uint32_t add(uint32_t parent, uint32_t depth, uint32_t vertex,
                                              uint32_t in_edge, double g, Point at);
@@ -815,6 +834,25 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     }
     return t == BoundScratch::touches;
   };
+  // A region shown dead for another path, walled in by this one too?
+  for (size_t i = 0; e != kNone && i < ws_.dead_regions_used; ++i) {
+    const Workspace::Impl::DeadRegion& r = ws_.dead_regions[i];
+    if (!std::binary_search(r.edges.begin(), r.edges.end(), e)) continue;
+    bool closed = true;
+    for (size_t j = 0; closed && j < r.walls.size(); ++j) {
+      const NodeId from = g_.target(g_.reverse(r.walls[j]));
+      closed = blocked(r.walls[j], from, g_.node(from).point());
+    }
+    for (size_t j = 0; closed && j < r.finishes.size(); ++j) {
+      const NodeId b = g_.target(r.finishes[j]);
+      closed = touches(g_.node(b).point(), t_, b == v);
+    }
+    if (closed) return kInf;
+  }
+  auto& taken = ws_.bound_taken;
+  auto& walls = ws_.bound_walls;
+  auto& finishes = ws_.bound_finishes;
+  taken.clear(), walls.clear(), finishes.clear();
   const Point pv = pp.at();
   if (e != kNone) {
     sc.set_cost(e, pp.g, kNone);
@@ -922,6 +960,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     const EdgeId x = top.id;
     if (sc.expanded(x)) continue;  // taken already at this cost
     sc.set_expanded(x);
+    taken.push_back(x);
     const double cost_x = sc.cost(x);
     ++res_.stats.simple_bound_steps;
     const NodeId b = g_.target(x);
@@ -929,25 +968,52 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     // Segments from v are the continuation's first: they may share v with the path's last one.
     const bool first = b == v;
     if (ws_.sees_goal[b] &&
-        taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
-        !touches(pb, t_, first)) {
-      const double cost = cost_x + map_length(pb, t_);
-      if (cost < goal_cost) {
-        goal_cost = cost;
-        goal_from = x;
-        open.push(RadixHeap::key_of(cost), kGoal);
+        taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant)) {
+      if (touches(pb, t_, first)) {
+        finishes.push_back(x);
+      } else {
+        const double cost = cost_x + map_length(pb, t_);
+        if (cost < goal_cost) {
+          goal_cost = cost;
+          goal_from = x;
+          open.push(RadixHeap::key_of(cost), kGoal);
+        }
       }
     }
     for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
       const double cost = cost_x + g_.length(y);
       if (cost >= sc.cost(y)) continue;
       const double hy = best_h(y, g_.target(y));
-      if (hy == kInf || blocked(y, b, pb)) continue;
+      if (hy == kInf) continue;
+      if (blocked(y, b, pb)) {
+        walls.push_back(y);
+        continue;
+      }
       sc.set_cost(y, cost, x);
       open.push(RadixHeap::key_of(cost + hy), y);
     }
   }
+  // Every taut continuation from e stays among the edges taken, or meets a wall or a finish
+  // that touches the path (an edge with h infinite has no continuation at all): kept for
+  // other paths ending in the region (docs/search.md).
+  if (e != kNone) remember_dead_region();
   return kInf;
+}
+
+void Search::remember_dead_region() {
+  Workspace::Impl::DeadRegion& r = ws_.dead_regions[ws_.dead_region_next];
+  ws_.dead_region_next = (ws_.dead_region_next + 1) % ws_.dead_regions.size();
+  ws_.dead_regions_used = std::max(ws_.dead_regions_used, ws_.dead_region_next == 0
+                                                              ? ws_.dead_regions.size()
+                                                              : ws_.dead_region_next);
+  auto sorted = [](std::vector<uint32_t>& from, std::vector<uint32_t>& to) {
+    std::sort(from.begin(), from.end());
+    from.erase(std::unique(from.begin(), from.end()), from.end());
+    to.swap(from);  // the region keeps the buffer; the bound gets the region's old one
+  };
+  sorted(ws_.bound_taken, r.edges);
+  sorted(ws_.bound_walls, r.walls);
+  sorted(ws_.bound_finishes, r.finishes);
 }
 
 uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, uint32_t in_edge, double g,
@@ -993,7 +1059,8 @@ size_t Search::memory_bytes() const {
          ws_.witness_of.size() * (sizeof(Workspace::Impl::Witness) + 2 * sizeof(void*)) +
          ws_.waited.size() * (sizeof(uint64_t) + 3 * sizeof(void*)) +
          (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
-         (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId);
+         (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) +
+         dead_region_bytes();
 }
 
 bool Search::stop_slow() {
@@ -1269,6 +1336,7 @@ void Search::run() {
   ws_.witness_pool.clear();
   ws_.witness_of.clear();
   ws_.waited.clear();
+  ws_.dead_regions_used = ws_.dead_region_next = 0;
   ws_.heap.clear();
   ws_.secondary.clear();
   if (stopped_) return;  // the budget ran out in connect(); the status says which
