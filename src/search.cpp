@@ -67,6 +67,8 @@ constexpr uint64_t kBoundBudget = 256;
 // that, its simplicity-aware bound is tried, and again each time it has waited 4x longer (as the
 // bound's own budget grows: neither search does much more than the other).
 constexpr uint64_t kAdvanceSteps = 4096;
+// Raises at the third budget (without a new path or dead region) before that budget grows.
+constexpr uint32_t kLadder = 4;
 // PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
 constexpr uint32_t kMaxDepth = (1u << 24) - 1;
 
@@ -555,6 +557,7 @@ class Search {
   double bound_ = kInf;  // max_length_ratio bound on any path length
   bool stopped_ = false;
   uint64_t expansions_at_path_ = 0;  // expansions when the last complete path was taken
+  uint32_t ladder_ = 0;  // raises at the third budget or later since a new path or dead region
   uint64_t bound_after_ = 0;         // simple_bound_after, or 0 when the start sees the goal
   uint32_t ticks_ = 0;               // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
@@ -1001,6 +1004,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
 }
 
 void Search::remember_dead_region() {
+  ladder_ = 0;
   Workspace::Impl::DeadRegion& r = ws_.dead_regions[ws_.dead_region_next];
   ws_.dead_region_next = (ws_.dead_region_next + 1) % ws_.dead_regions.size();
   ws_.dead_regions_used = std::max(ws_.dead_regions_used, ws_.dead_region_next == 0
@@ -1215,9 +1219,15 @@ void Search::best_first() {
         bool exact = false;
         const uint32_t level = pp.level;
         const uint64_t steps_before = res_.stats.simple_bound_steps;
+        // Paths that die only when their whole region is searched climb the budgets in step
+        // (their keys are alike), and the first dead region, which would end the others at
+        // once, comes only after all of them have paid every budget: after a few raises at the
+        // third budget without a new path or region, the third budget is the fourth's.
+        const uint32_t try_level = level + (level == 2 && ladder_ >= kLadder);
         const double b = simple_bound(top, RadixHeap::value_of(entry.key),
-                                      kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
+                                      kBoundBudget << (2 * std::min<uint32_t>(try_level, 20)), exact);
         if (stopped_) return;
+        if (b != kInf && !exact && level >= 2) ++ladder_;
         if (b == kInf) {
           // Its siblings may all be dead for the same reason: once two of them are, check the
           // ancestors that were expanded without a bound, each once, with a budget of twice
@@ -1252,6 +1262,7 @@ void Search::best_first() {
     if (ws_.arena[top].vertex == kGoal) {
       record(top);
       expansions_at_path_ = res_.stats.expansions;
+      ladder_ = 0;
       if (res_.paths.size() >= want_) {
         res_.status = Status::k_reached;
         return;
