@@ -16,6 +16,11 @@ option(TAUT_BUILD_EXAMPLES "Build the C++ example in examples/" ON)
 option(TAUT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 option(TAUT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(TAUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# taut-bench reads its maps from this source tree (the path is compiled in): installed on request.
+option(TAUT_INSTALL_BENCH "Install taut-bench (it reads data/ of this source tree)" OFF)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)  # Findspng.cmake
 
 if(TAUT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -55,7 +60,7 @@ add_library(taut
 add_library(taut::taut ALIAS taut)
 target_include_directories(taut PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(taut PUBLIC cxx_std_20)
 target_compile_options(taut PRIVATE -Wall -Wextra)
 target_link_libraries(taut PUBLIC Threads::Threads)
@@ -63,11 +68,10 @@ find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(taut PUBLIC nlohmann_json::nlohmann_json)  # io/json.hpp
 
 # ROS map_server maps: YAML metadata and PNG images (Debian libyaml-cpp-dev, libspng-dev).
+# Imported targets only, so that the exported package names no path of this machine.
 find_package(yaml-cpp CONFIG REQUIRED)
-find_library(TAUT_SPNG_LIBRARY NAMES spng REQUIRED)
-find_path(TAUT_SPNG_INCLUDE_DIR spng.h REQUIRED)
-target_include_directories(taut PRIVATE ${TAUT_SPNG_INCLUDE_DIR})
-target_link_libraries(taut PRIVATE yaml-cpp ${TAUT_SPNG_LIBRARY})
+find_package(spng REQUIRED)  # cmake/Findspng.cmake: spng::spng
+target_link_libraries(taut PRIVATE yaml-cpp spng::spng)
 
 # ---- the paper's baselines (HA*, HTheta*, RHCF): for the tests and the benchmarks only ----
 # Neither installed nor part of the public headers: their headers are next to their sources and
@@ -146,15 +150,16 @@ elseif(TAUT_BUILD_PYTHON)
 endif()
 
 # ---- install: headers, library, program, and a CMake package (find_package(taut CONFIG)) ----
-include(GNUInstallDirs)
+# Relocatable: tests/consumer/run.sh builds against a moved copy of the installed prefix.
 include(CMakePackageConfigHelpers)
 install(TARGETS taut EXPORT tautTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # its include directory: INSTALL_INTERFACE above
 install(TARGETS taut_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/taut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The viewer's server headers are not public (taut_server is not installed).
+install(DIRECTORY include/taut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  REGEX "/io/server(_http)?\\.hpp$" EXCLUDE)
 set(TAUT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/taut)
 install(EXPORT tautTargets NAMESPACE taut:: DESTINATION ${TAUT_CMAKE_DIR})
 configure_package_config_file(cmake/tautConfig.cmake.in
@@ -163,4 +168,5 @@ configure_package_config_file(cmake/tautConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tautConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tautConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/tautConfigVersion.cmake DESTINATION ${TAUT_CMAKE_DIR})
+  ${CMAKE_CURRENT_BINARY_DIR}/tautConfigVersion.cmake cmake/Findspng.cmake
+  DESTINATION ${TAUT_CMAKE_DIR})

@@ -23,4 +23,6 @@ target_link_libraries(taut_bench PRIVATE taut_benchlib CLI11::CLI11)
 target_compile_definitions(taut_bench PRIVATE TAUT_VERSION="${PROJECT_VERSION}"
                                               TAUT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(taut_bench PRIVATE -Wall -Wextra)
-install(TARGETS taut_bench RUNTIME DESTINATION bin)
+if(TAUT_INSTALL_BENCH)
+  install(TARGETS taut_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
