@@ -157,6 +157,7 @@ install(TARGETS taut EXPORT tautTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # its include directory: INSTALL_INTERFACE above
 install(TARGETS taut_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The viewer's server headers are not public (taut_server is not installed).
 install(DIRECTORY include/taut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   REGEX "/io/server(_http)?\\.hpp$" EXCLUDE)
