@@ -15,9 +15,7 @@
 #include <thread>
 
 #include "taut/errors.hpp"
-#if __has_include("taut/io/graph_file.hpp")
 #include "taut/io/graph_file.hpp"
-#endif
 #include "taut/verify.hpp"
 
 #ifndef TAUT_BUILD_TYPE
@@ -109,19 +107,9 @@ const HomotopyWords& MapContext::words() {
 }
 
 MapContext::GraphSize MapContext::graph_size(const std::string& save_path) {
-  const TangentGraph& g = graph();
-#if __has_include("taut/io/graph_file.hpp")
   std::filesystem::create_directories(std::filesystem::path(save_path).parent_path());
-  io::save_graph(g, save_path);
+  io::save_graph(graph(), save_path);
   return {size_t(std::filesystem::file_size(save_path)), "file"};
-#else
-  (void)save_path;
-  const size_t directed = g.targets().size();
-  return {g.node_count() * sizeof(Node) + g.offsets().size() * sizeof(EdgeId) +
-              directed * (sizeof(NodeId) + sizeof(double)) +
-              g.successor_ranges().size() * sizeof(EdgeId),
-          "memory"};
-#endif
 }
 
 QueryResult MapContext::run(const std::string& method, const Query& q, int k, double time_limit_ms,

@@ -51,9 +51,9 @@ class MapContext {
   double graph_build_ms() const { return graph_ms_; }
   double hastar_build_ms() const { return hastar_ms_; }
   double rhcf_build_ms() const { return rhcf_ms_; }
-  /// @brief The size of the tangent graph as stored: `kind` is "file" when the library has the
-  /// graph file writer (taut/io/graph_file.hpp; the graph is then saved to `save_path`), else
-  /// "memory": the bytes of its arrays (nodes, CSR offsets and targets, lengths, successor ranges).
+  /// @brief The size of the tangent graph as stored: the graph is saved to `save_path` and `kind`
+  /// is "file" (runs written before the graph file existed said "memory": the bytes of the
+  /// arrays; summary.cpp still reads them).
   struct GraphSize {
     size_t bytes = 0;
     std::string kind;

@@ -210,7 +210,8 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
 
 void TangentGraph::derive_reverse() {
   // Each edge u -> v with u < v looks for u in v's list by the list's own angular order: no
-  // memory beyond the result (on this VM a fresh page costs ~20 us, more than the search).
+  // memory beyond the result (a fresh page's fault can cost more than the search: about 20 us
+  // on the 2-core VM of the README's figures).
   const size_t n = nodes_.size(), m = targets_.size();
   const auto missing = [] {
     return std::invalid_argument(
@@ -256,7 +257,8 @@ void TangentGraph::finish(unsigned threads, bool paired) {
   lengths_.resize(m);
   succ_.resize(2 * m);
   // With `paired`, where each edge lands when its list is sorted goes to succ_[0, m) until the
-  // successor ranges are derived (no fresh pages: on this VM a page fault costs ~20 us).
+  // successor ranges are derived (no fresh pages: a page fault costs about 20 us on the 2-core VM
+  // of the README's figures).
   EdgeId* const moved = succ_.data();
   // Sort each list by angle around its node (the half of the angular order precomputed), then
   // derive lengths; then, with every list sorted, the successor range of each directed edge.

@@ -78,13 +78,14 @@ TEST(TangentGraphHandMade, OneCellCorridor) {
 
 TEST(TangentGraphHandMade, PinchPair) {
   // Cells (1,1) and (2,2) touch at the pinch vertex (2,2), which is no node. Six corners remain:
-  // A(1,1) B(2,1) C(1,2) of the first cell, D(3,2) E(2,3) F(3,3) of the second.
-  // Sides: A-B, A-C, D-F, E-F. B-D runs down x=2..3? No: B(2,1)-D(3,2) is the diagonal of cell
-  // (2,1), free, tangent at both ends (direction (+1,+1); B's cell is towards (-1,+1), D's towards
-  // (-1,+1)): an edge. C(1,2)-E(2,3) likewise through free cell (1,2). B-E and C-D would pass the
-  // pinch vertex or along edges through it: B(2,1)-E(2,3) runs x=2 between the two blocked
-  // cells' sides and through the pinch vertex: illegal; C(1,2)-D(3,2) likewise. A-F crosses both
-  // cells. B-C and E-D are diagonals through the cells. A-D, A-E, C-F, B-F are not tangent.
+  // A(1,1) B(2,1) C(1,2) of the first cell, D(3,2) E(2,3) F(3,3) of the second. Six edges:
+  // - the outer sides A-B, A-C, D-F, E-F;
+  // - B(2,1)-D(3,2), the diagonal of the free cell (2,1), tangent at both ends (direction
+  //   (+1,+1); the blocked cell of B and that of D both lie towards (-1,+1)), and likewise
+  //   C(1,2)-E(2,3) through the free cell (1,2).
+  // No other pair: B(2,1)-E(2,3) runs along x=2 between the two blocked cells' sides through the
+  // pinch vertex, and C(1,2)-D(3,2) along y=2 the same way; A-F, B-C and E-D cross a blocked
+  // cell; A-D, A-E, C-F and B-F are not tangent.
   const Counts c = counts({"....", ".@..", "..@.", "...."});
   EXPECT_EQ(c.nodes, 6u);
   EXPECT_EQ(c.edges, 6u);

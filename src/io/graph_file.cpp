@@ -52,15 +52,6 @@ void put_array(std::string& out, std::span<const uint32_t> a) {
     for (uint32_t v : a) put32(out, v);
   }
 }
-std::vector<uint32_t> get_array(std::string_view b, size_t at, size_t count) {
-  std::vector<uint32_t> a(count);
-  if constexpr (std::endian::native == std::endian::little) {
-    if (count) std::memcpy(a.data(), b.data() + at, 4 * count);
-  } else {
-    for (size_t i = 0; i < count; ++i) a[i] = get32(b, at + 4 * i);
-  }
-  return a;
-}
 
 std::string hex64(uint64_t v) {
   char buf[24];
@@ -209,6 +200,8 @@ TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& gri
     nodes[i].vy = int32_t(vy);
     nodes[i].quadrant = Quadrant{int8_t(q & 1 ? -1 : 1), int8_t(q & 2 ? -1 : 1)};
   }
+  // from_parts checks every index and range, and that the nodes are exactly the map's convex
+  // corners in row-major order (node_at ranks a corner among all of them).
   TangentGraph graph;
   try {
     graph = TangentGraph::from_parts(grid, std::move(nodes), std::move(offsets), std::move(targets),
@@ -216,16 +209,6 @@ TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& gri
   } catch (const std::invalid_argument& e) {
     fail(std::string("corrupt graph: ") + e.what());
   }
-  // from_parts checked that the nodes are convex corners in row-major order; node_at ranks a
-  // corner among all of them, so the list must hold every corner of the map.
-  const BitPlane& corners = graph.scanner().corners();
-  const uint64_t* words = corners.row_words(-1);
-  size_t count = 0;
-  for (size_t i = 0; i < corners.stride() * (size_t(corners.height()) + 2); ++i)
-    count += size_t(std::popcount(words[i]));
-  if (count != graph.node_count())
-    fail("corrupt graph: " + std::to_string(graph.node_count()) + " nodes, the map has " +
-         std::to_string(count) + " convex corners");
   return graph;
 }
 
