@@ -734,7 +734,12 @@ int run_paths(const PathsCommand& c) {
   a.frame = map.frame;
   const QueryResult& r = a.result;
 
-  if (!c.json.empty()) write_output(c.json, io::format_json(io::answer_to_json(a)) + "\n");
+  if (!c.json.empty()) {
+    const HomotopyWords words(map.grid);
+    a.words = &words;
+    write_output(c.json, io::format_json(io::answer_to_json(a)) + "\n");
+    a.words = nullptr;
+  }
   if (!c.svg.empty()) {
     io::SvgOptions so;
     so.title = fs::path(map.path).filename().string();

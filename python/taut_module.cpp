@@ -22,6 +22,7 @@
 
 #include "taut/errors.hpp"
 #include "taut/inflate.hpp"
+#include "taut/homotopy.hpp"
 #include "taut/io/graph_file.hpp"
 #include "taut/io/map_loader.hpp"
 #include "taut/search.hpp"
@@ -82,6 +83,8 @@ struct PyMap {
 struct PyGraph {
   std::shared_ptr<const TangentGraph> graph;
   std::shared_ptr<const PyMap> map;
+  // The paths' class signatures, made at the first query (under the GIL).
+  mutable std::shared_ptr<const HomotopyWords> words;
 };
 
 // One path of an answer. New per-path facts of the library go here and in make_path.
@@ -91,6 +94,7 @@ struct PyPath {
   py::object waypoints_world;  // None without a frame
   double length = 0;
   py::object length_world;  // metres, None without a frame
+  std::string signature;    // HomotopyWords::signature
   double found_ms = 0;
 };
 
@@ -366,8 +370,9 @@ py::array_t<double> points_array(const std::vector<Point>& points, const WorldFr
   return a;
 }
 
-py::object make_path(const Path& p, int rank, const WorldFrame* frame) {
+py::object make_path(const Path& p, int rank, const WorldFrame* frame, const HomotopyWords& words) {
   PyPath pp;
+  pp.signature = words.signature(p.points);
   pp.rank = rank;
   pp.waypoints = points_array(p.points, nullptr);
   pp.waypoints_world = frame ? py::object(points_array(p.points, frame)) : py::none();
@@ -583,8 +588,9 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
   out.reachable = r.reachable;
   out.start = py::make_tuple(s.x, s.y);
   out.goal = py::make_tuple(t.x, t.y);
+  if (!g.words) g.words = std::make_shared<const HomotopyWords>(grid);
   for (size_t i = 0; i < r.paths.size(); ++i)
-    out.paths.append(make_path(r.paths[i], int(i), world_frame));
+    out.paths.append(make_path(r.paths[i], int(i), world_frame, *g.words));
   out.stats["connect_ms"] = r.stats.connect_ms;
   out.stats["search_ms"] = r.stats.search_ms;
   out.stats["expansions"] = r.stats.expansions;
@@ -871,6 +877,10 @@ PYBIND11_MODULE(_taut, m) {
       .def_readonly("length", &PyPath::length, "length in map units (cells)")
       .def_readonly("length_world", &PyPath::length_world,
                     "length in metres when the map has a world frame, else None")
+      .def_readonly("signature", &PyPath::signature,
+                    "the class signature: equal for paths of one class, and kept while start\n"
+                    "and goal move a little (docs/integration.md, Replanning); '' for the class\n"
+                    "of the straight segment from start to goal")
       .def_readonly("found_ms", &PyPath::found_ms,
                     "milliseconds from the start of the query until the search found it")
       .def(

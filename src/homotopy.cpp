@@ -106,4 +106,22 @@ HomotopyWords::Word HomotopyWords::word(std::span<const Point> polyline) const {
   return w;
 }
 
+std::string HomotopyWords::signature(std::span<const Point> polyline) const {
+  if (polyline.size() < 2) return {};
+  // The loop from the goal: straight back to the start, then the path.
+  Word w;
+  append_segment(w, polyline.back(), polyline.front());
+  for (size_t i = 1; i < polyline.size(); ++i) append_segment(w, polyline[i - 1], polyline[i]);
+  std::string out;
+  for (const int32_t l : w) {
+    const Point p = rays_[size_t(l > 0 ? l : -l) - 1];
+    if (!out.empty()) out += ' ';
+    out += l > 0 ? '+' : '-';
+    out += std::to_string((p.x - 1) / 2);
+    out += ',';
+    out += std::to_string((p.y - 1) / 2);
+  }
+  return out;
+}
+
 }  // namespace taut

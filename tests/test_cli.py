@@ -275,7 +275,7 @@ class Paths(Base):
         self.assertEqual(len(a["paths"]), 2)  # above and below the obstacle
         want = [[[0.5, 2.5], [2, 2], [4, 2], [6.5, 2.5]], [[0.5, 2.5], [2, 3], [4, 3], [6.5, 2.5]]]
         for rank, p in enumerate(a["paths"]):
-            self.assertEqual(list(p), ["rank", "length", "waypoints"])
+            self.assertEqual(list(p), ["rank", "length", "class", "waypoints"])
             self.assertEqual(p["rank"], rank)
             self.assertAlmostEqual(p["length"], (1.5**2 + 0.25) ** 0.5 + 2 + (2.5**2 + 0.25) ** 0.5,
                                    places=12)
@@ -709,8 +709,8 @@ class Ros(Base):
     def test_lengths_in_metres(self):
         a, stdout = self.answer(ros("depot.yaml"), "--frame", "world", "--start", "2,2", "--goal",
                                 "28,13", "-k", "3")
-        self.assertEqual(list(a["paths"][0]), ["rank", "length", "length_world", "waypoints",
-                                               "waypoints_world"])
+        self.assertEqual(list(a["paths"][0]), ["rank", "length", "length_world", "class",
+                                               "waypoints", "waypoints_world"])
         for p in a["paths"]:
             self.assertAlmostEqual(p["length_world"], p["length"] * 0.05, delta=1e-9)
         self.assertIn("rank  length      metres      bends", stdout)

@@ -322,5 +322,38 @@ TEST(Homotopy, TriangleSweepsChangeTheWordExactlyAroundObstacles) {
   EXPECT_GT(changed, 50u);
 }
 
+TEST(Homotopy, SignaturesNameTheClassAroundItsLoop) {
+  const HomotopyWords h(test::grid_from_rows(kOne));
+  const Point s{1, 7}, g{9, 7};  // cell centres (0,3) and (4,3), below the obstacle
+  // Above: the loop (the path, then straight back under the obstacle) crosses its ray once.
+  EXPECT_EQ(h.signature(std::vector<Point>{s, {4, 4}, {6, 4}, g}), "+2,2");
+  EXPECT_EQ(h.signature(std::vector<Point>{g, {6, 4}, {4, 4}, s}), "-2,2");
+  // Below: the loop crosses nothing, the class of the straight segment.
+  EXPECT_EQ(h.signature(std::vector<Point>{s, {4, 6}, {6, 6}, g}), "");
+  EXPECT_EQ(h.signature(std::vector<Point>{s, g}), "");
+  // The start moves across the ray, from cell (1,0) to (3,0), and the path keeps its class (down
+  // the obstacle's left side to cell (4,4)): its word gains a letter, its signature stays.
+  const Point g2{9, 9};
+  const std::vector<Point> before{{3, 1}, {4, 6}, g2};
+  const std::vector<Point> moved{{7, 1}, {4, 4}, {4, 6}, g2};
+  EXPECT_EQ(h.word(before), (Word{}));
+  EXPECT_EQ(h.word(moved), (Word{-1}));
+  EXPECT_EQ(h.signature(before), "-2,2");
+  EXPECT_EQ(h.signature(moved), "-2,2");
+}
+
+TEST(Homotopy, SignaturesOfTwoObstaclesKeepTheirOrder) {
+  // Two obstacles; going around both the same way and around each one way differ.
+  const HomotopyWords h(test::grid_from_rows({".......", ".@...@.", "......."}));
+  ASSERT_EQ(h.obstacle_count(), 2u);
+  const Point s{1, 5}, g{13, 5};  // cells (0,2) and (6,2)
+  const std::string over_both = h.signature(std::vector<Point>{s, {2, 2}, {12, 2}, g});
+  const std::string over_first = h.signature(std::vector<Point>{s, {2, 2}, {4, 2}, {4, 4}, {10, 4}, g});
+  const std::string over_second = h.signature(std::vector<Point>{s, {10, 4}, {10, 2}, {12, 2}, g});
+  EXPECT_EQ(over_both, "+1,1 +5,1");
+  EXPECT_EQ(over_first, "+1,1");
+  EXPECT_EQ(over_second, "+5,1");
+}
+
 }  // namespace
 }  // namespace taut

@@ -1,10 +1,14 @@
 // test_search.cpp: exact answers of both searches on hand-made maps, statuses and budgets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "reference.hpp"
+#include "taut/homotopy.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/search.hpp"
 
@@ -95,6 +99,70 @@ TEST(Search, BestIsSortedAndKOneIsOptimal) {
   ASSERT_EQ(one.paths.size(), 1u);
   EXPECT_EQ(one.paths[0].points, r.paths[0].points);
   EXPECT_EQ(one.status, Status::k_reached);
+}
+
+// A robot follows a path: its start moves along the path's first segment, cell by cell, and it
+// queries again. The class it follows keeps its signature in every new answer, and the
+// signatures of one answer are distinct.
+TEST(Search, ClassSignaturesFollowAMovingStart) {
+  struct Query {
+    const char* map;
+    Cell start, goal;
+  };
+  for (const Query& q : {Query{"Berlin_1_256", {59, 72}, {109, 214}},
+                         Query{"room-64-64-8", {3, 3}, {60, 58}},
+                         Query{"lak303d", {10, 113}, {11, 112}}}) {
+    SCOPED_TRACE(q.map);
+    const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + q.map + ".map");
+    const TangentGraph g = TangentGraph::build(grid);
+    const HomotopyWords words(grid);
+    QueryOptions opt;
+    opt.k = 10;
+    auto distinct = [&](const QueryResult& r) {
+      std::set<std::string> seen;
+      for (const Path& p : r.paths) seen.insert(words.signature(p.points));
+      return seen.size() == r.paths.size();
+    };
+    const QueryResult r0 = find_paths(g, q.start, q.goal, opt);
+    ASSERT_EQ(r0.paths.size(), 10u);
+    EXPECT_TRUE(distinct(r0));
+    const Point goal{2 * q.goal.x + 1, 2 * q.goal.y + 1};
+    size_t followed = 0, moves = 0;
+    for (size_t rank = 0; rank < 3; ++rank) {
+      const Path& p = r0.paths[rank];
+      const std::string sig = words.signature(p.points);
+      const Point a = p.points[0], b = p.points[1];
+      for (int t = 1; t < 16; ++t) {
+        const Point on{a.x + (b.x - a.x) * t / 16, a.y + (b.y - a.y) * t / 16};
+        const Cell c{int(on.x / 2), int(on.y / 2)};
+        const Point sc{2 * c.x + 1, 2 * c.y + 1};
+        if (grid.blocked(c) || sc == a) continue;
+        // Stable unless the segment from start to goal sweeps over a representative point.
+        bool swept = false;
+        for (size_t i = 0; i < words.obstacle_count(); ++i) {
+          const Point r = words.representative(i);
+          const int o1 = orient(a, sc, r), o2 = orient(sc, goal, r), o3 = orient(goal, a, r);
+          swept = swept || ((o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0));
+        }
+        if (swept) continue;
+        ++moves;
+        std::vector<Point> moved = p.points;
+        moved[0] = sc;
+        EXPECT_EQ(words.signature(moved), sig);
+        const QueryResult r1 = find_paths(g, c, q.goal, opt);
+        EXPECT_TRUE(distinct(r1));
+        for (const Path& n : r1.paths)
+          if (std::equal(n.points.begin() + 1, n.points.end(), p.points.begin() + 1,
+                         p.points.end())) {
+            EXPECT_EQ(words.signature(n.points), sig) << "rank " << rank << " from " << c.x
+                                                      << "," << c.y;
+            ++followed;
+          }
+      }
+    }
+    EXPECT_GE(moves, 8u);
+    EXPECT_GT(followed, moves / 2);  // the class followed is usually still among the 10
+  }
 }
 
 TEST(Search, BudgetsStopTheSearch) {

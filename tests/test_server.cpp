@@ -232,6 +232,8 @@ TEST(Server, AnswersWithTheJsonOfTautPaths) {
   a.goal = {2, 1};
   a.k = 10;
   a.result = find_paths(*graph_of({"...", ".@.", "..."}), a.start, a.goal, {});
+  const HomotopyWords words(test::grid_from_rows({"...", ".@.", "..."}));
+  a.words = &words;
   a.graph_nodes = 4;
   a.graph_edges = j["graph"]["edges"].get<size_t>();
   a.include_timing = false;
@@ -281,6 +283,8 @@ TEST(Server, ARosMapAnswersInTheWorldFrameToo) {
   QueryOptions o;
   o.k = 4;
   a.result = find_paths(*graph, start, goal, o);
+  const HomotopyWords words(map.grid);
+  a.words = &words;
   a.graph_nodes = graph->node_count();
   a.graph_edges = graph->edge_count();
   a.include_timing = false;

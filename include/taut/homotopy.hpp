@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "taut/geometry.hpp"
@@ -47,6 +48,20 @@ class HomotopyWords {
   Word word(std::span<const Point> polyline) const;
   /// Same homotopy class, for two paths with the same end points.
   static bool same_class(const Word& a, const Word& b) { return a == b; }
+
+  /// @brief A name of a path's class that survives moves of its start (docs/integration.md,
+  /// "Replanning").
+  ///
+  /// The reduced word of the loop from the path's last point (the goal): the straight segment
+  /// back to its first point (through obstacles if need be), then the path; written as letters
+  /// "+x,y" or "-x,y" separated by spaces, each obstacle named by its representative cell (column
+  /// x, row y: its topmost cell, the leftmost of those) with the sign rule above; "" for the
+  /// class of the straight segment. For fixed ends it is as exact as the word (equal exactly
+  /// for homotopic paths). When the start moves, the word of the straight segment and the path's
+  /// gain or lose the same letters at the start, which cancel: the signature stays as long as
+  /// the straight segment from start to goal does not sweep over a representative cell's centre.
+  /// A goal that moves across a ray changes it (by a letter at each end).
+  std::string signature(std::span<const Point> polyline) const;
 
  private:
   int width_ = 0;

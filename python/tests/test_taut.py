@@ -43,6 +43,7 @@ def assert_same(result, answer):
         assert path.waypoints.dtype == np.float64
         assert path.waypoints.shape == (len(want["waypoints"]), 2)
         np.testing.assert_array_equal(path.waypoints, np.array(want["waypoints"], dtype=float))
+        assert path.signature == want["class"]  # the class signature, as the CLI writes it
         if "waypoints_world" in want:
             np.testing.assert_allclose(path.waypoints_world, want["waypoints_world"], atol=1e-9)
             resolution = answer["frame"]["resolution"]
@@ -587,3 +588,15 @@ def test_version_matches_the_build_files():
     with open(os.path.join(root, "pyproject.toml"), encoding="utf-8") as f:
         pyproject = re.search(r'^version = "([^"]+)"', f.read(), re.M).group(1)
     assert taut.__version__ == cmake == pyproject
+
+
+def test_signatures_name_distinct_classes_and_follow_a_moving_start(berlin):
+    _, graph = berlin
+    first = graph.find_paths((59, 72), (109, 214), k=10)
+    signatures = [p.signature for p in first]
+    assert len(set(signatures)) == 10
+    # One cell along the shortest path's first segment: the same class keeps its signature.
+    a, b = first[0].waypoints[0], first[0].waypoints[1]
+    moved = (int((a[0] + (b[0] - a[0]) / 4)), int((a[1] + (b[1] - a[1]) / 4)))
+    again = graph.find_paths(moved, (109, 214), k=10)
+    assert again[0].signature == first[0].signature

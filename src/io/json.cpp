@@ -174,6 +174,7 @@ Json answer_to_json(const AnswerInfo& info) {
       waypoints.push_back(Json::array({map_unit(q.x), map_unit(q.y)}));
     Json entry{{"rank", r}, {"length", p.length}};
     if (info.frame) entry["length_world"] = round_m(p.length * info.frame->resolution);
+    if (info.words) entry["class"] = info.words->signature(p.points);
     entry["waypoints"] = std::move(waypoints);
     if (info.frame) {
       Json world = Json::array();

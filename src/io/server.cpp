@@ -434,6 +434,7 @@ struct Conn {
 
 struct ViewerServer::Impl {
   std::shared_ptr<const TangentGraph> graph;
+  std::unique_ptr<const HomotopyWords> words;  // the paths' class signatures
   ServedMap map;
   ServeLimits limits;
   HttpLimits http;
@@ -530,6 +531,7 @@ HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
   a.graph_edges = graph->edge_count();
   a.graph_ms = map.graph_ms;
   a.frame = map.frame;
+  a.words = words.get();
   a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   // The very text `taut paths --json` writes.
   return json_response(200, format_json(answer_to_json(a)) + "\n");
@@ -1137,6 +1139,7 @@ ViewerServer::ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap 
         "max_connections and the timeouts must be at least 1");
   Impl& m = *impl_;
   m.graph = std::move(graph);
+  m.words = std::make_unique<const HomotopyWords>(m.graph->grid());
   m.map = std::move(map);
   m.map.file = utf8_or_replaced(m.map.file);
   m.limits = limits;

@@ -12,6 +12,7 @@
 #include "taut/grid.hpp"
 #include "taut/path.hpp"
 #include "taut/search.hpp"
+#include "taut/homotopy.hpp"
 #include "taut/world_frame.hpp"
 
 namespace taut::io {
@@ -43,6 +44,9 @@ struct AnswerInfo {
   /// "origin": [x, y, yaw]} and, beside every path's "length", "length_world" (metres: the
   /// length times the resolution), and beside its "waypoints", "waypoints_world" in metres.
   std::optional<WorldFrame> frame;
+  /// When set, every path also carries "class": its class signature
+  /// (HomotopyWords::signature), after "length" (and "length_world").
+  const HomotopyWords* words = nullptr;
 };
 
 /// @brief The answer object: {"map", "start", "goal", "k", "search", "status", "reachable",
