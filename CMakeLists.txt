@@ -6,6 +6,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # compile_commands.json for clang-tidy and editors
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -16,6 +17,7 @@ option(TAUT_BUILD_EXAMPLES "Build the C++ example in examples/" ON)
 option(TAUT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 option(TAUT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(TAUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TAUT_WERROR "Treat compiler warnings as errors (CI: .ci/run)" OFF)
 # taut-bench reads its maps from this source tree (the path is compiled in): installed on request.
 option(TAUT_INSTALL_BENCH "Install taut-bench (it reads data/ of this source tree)" OFF)
 
@@ -33,6 +35,19 @@ if(TAUT_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for every target of the project (library, program, viewer, tests, benchmarks, fuzz
+# targets, Python module); errors only when asked (CI), so a newer compiler does not break a
+# user's build.
+add_compile_options(-Wall -Wextra)
+if(TAUT_WERROR)
+  add_compile_options(-Werror)
+  # GCC 12 reports -Wrestrict on `const char* + std::string&&` once inlined (a false positive
+  # of that compiler): it stays a warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-error=restrict)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
@@ -62,7 +77,6 @@ target_include_directories(taut PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(taut PUBLIC cxx_std_20)
-target_compile_options(taut PRIVATE -Wall -Wextra)
 target_link_libraries(taut PUBLIC Threads::Threads)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(taut PUBLIC nlohmann_json::nlohmann_json)  # io/json.hpp
@@ -79,7 +93,6 @@ target_link_libraries(taut PRIVATE yaml-cpp spng::spng)
 if(TAUT_BUILD_TESTS OR TAUT_BUILD_BENCH)
   add_library(taut_baselines STATIC src/baselines/hastar.cpp src/baselines/rhcf.cpp)
   target_include_directories(taut_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_compile_options(taut_baselines PRIVATE -Wall -Wextra)
   target_link_libraries(taut_baselines PUBLIC taut)
 endif()
 
@@ -108,7 +121,6 @@ add_custom_command(OUTPUT ${TAUT_WEB_HEADER}
 find_package(ZLIB REQUIRED)
 add_library(taut_server STATIC src/io/server.cpp src/io/server_http.cpp ${TAUT_WEB_HEADER})
 target_include_directories(taut_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_options(taut_server PRIVATE -Wall -Wextra)
 target_link_libraries(taut_server PUBLIC taut PRIVATE ZLIB::ZLIB)
 target_sources(taut_cli PRIVATE apps/serve.cpp)
 target_link_libraries(taut_cli PRIVATE taut_server)

@@ -1000,7 +1000,7 @@ PYBIND11_MODULE(_taut, m) {
               py::gil_scoped_release release;
               g = io::decode_graph(view, map->grid, "pickled taut.Graph");
             }
-            return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
+            return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
           }));
   pickle_by_state(graph_class);
 
@@ -1015,7 +1015,7 @@ PYBIND11_MODULE(_taut, m) {
           py::gil_scoped_release release;
           g = TangentGraph::build(map->grid, {unsigned(threads)});
         }
-        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
+        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
       },
       py::arg("map"), py::arg("threads") = 0,
       "Builds the tangent graph of a map (threads=0: all cores); the GIL is released meanwhile");
@@ -1027,7 +1027,7 @@ PYBIND11_MODULE(_taut, m) {
           py::gil_scoped_release release;
           g = io::load_graph(path, map->grid);
         }
-        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map};
+        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
       },
       py::arg("path"), py::arg("map"),
       "Reads a graph file (Graph.save, taut graph -o) made for this map; raises\n"

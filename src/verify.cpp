@@ -20,12 +20,18 @@ std::string unit(int64_t v) {
   std::snprintf(buf, sizeof buf, "%.1f", double(v) / 2);
   return buf;
 }
-std::string pt(Point p) {
-  return "(" + unit(p.x) + "," + unit(p.y) + ")";
+// "(" + x + "," + y + ")" built by appending: GCC 12 warns (-Wrestrict, a false positive) on
+// const char* + std::string&& once inlined.
+std::string pair_text(const std::string& x, const std::string& y) {
+  std::string s = "(";
+  s += x;
+  s += ',';
+  s += y;
+  s += ')';
+  return s;
 }
-std::string cell(Cell c) {
-  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + ")";
-}
+std::string pt(Point p) { return pair_text(unit(p.x), unit(p.y)); }
+std::string cell(Cell c) { return pair_text(std::to_string(c.x), std::to_string(c.y)); }
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.12g", v);

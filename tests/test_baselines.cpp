@@ -55,7 +55,9 @@ std::vector<Word> check_answer(const Grid& grid, Cell start, Cell goal, const Qu
       const Point a = p.points[j - 1], b = p.points[j];
       EXPECT_TRUE(los.legal(a, b)) << where << ": segment " << j << " (" << a.x << "," << a.y
                                    << ")-(" << b.x << "," << b.y << ") is not legal";
-      if (small) EXPECT_TRUE(test::legal_reference(grid, a, b)) << where << ": segment " << j;
+      if (small) {
+        EXPECT_TRUE(test::legal_reference(grid, a, b)) << where << ": segment " << j;
+      }
       length += map_length(a, b);
     }
     EXPECT_NEAR(p.length, length, 1e-9) << where;

@@ -133,7 +133,9 @@ TEST(Constraints, MatchTheFilteredEnumeration) {
 TEST(Constraints, UserCallablesOfEachKind) {
   const Grid g = test::grid_from_rows({"........", "..@..@..", "........", "...@@...", "........"});
   const TangentGraph graph = TangentGraph::build(g);
-  const QueryResult all = find_paths(graph, {0, 2}, {7, 2}, QueryOptions{.k = 1000});
+  QueryOptions every;
+  every.k = 1000;
+  const QueryResult all = find_paths(graph, {0, 2}, {7, 2}, every);
   ASSERT_GT(all.paths.size(), 3u);
   QueryOptions opt;
   opt.k = 1000;

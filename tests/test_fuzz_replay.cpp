@@ -56,7 +56,7 @@ class FuzzReplay : public ::testing::TestWithParam<Case> {};
 TEST_P(FuzzReplay, SeedsAndRegressions) {
   const Case c = GetParam();
   size_t inputs = 0;
-  for (const fs::path dir :
+  for (const fs::path& dir :
        {fs::path(TAUT_FUZZ_DIR) / "corpus" / c.name, fs::path(TAUT_FUZZ_REGRESSIONS) / c.name}) {
     if (!fs::exists(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir)) {

@@ -61,7 +61,9 @@ void expect_rejected(std::string_view bytes, const Grid& grid, const std::string
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("g.tgraph: ", 0), 0u) << what << ": " << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << what << ": " << msg;
-    if (!fragment.empty()) EXPECT_NE(msg.find(fragment), std::string::npos) << what << ": " << msg;
+    if (!fragment.empty()) {
+      EXPECT_NE(msg.find(fragment), std::string::npos) << what << ": " << msg;
+    }
   }
 }
 
@@ -318,7 +320,7 @@ TEST(GraphFile, SaveNeverWritesOverWhatIsNotAGraphFile) {
   io::save_graph(built, dir + "link.tgraph");  // through the link, which stays
   EXPECT_TRUE(std::filesystem::is_symlink(dir + "link.tgraph"));
   size_t files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += bool(&entry);
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 3u);  // m.map, c.tgraph, link.tgraph: no temporary left behind
   std::filesystem::remove_all(dir);
 }

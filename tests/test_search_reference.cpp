@@ -50,7 +50,13 @@ std::string show(const std::vector<Path>& ps, size_t limit = 12) {
   return s;
 }
 std::string cell(Cell c) {
-  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + ")";
+  // Appended, not const char* + std::string&& (GCC 12's -Wrestrict false positive).
+  std::string s = "(";
+  s += std::to_string(c.x);
+  s += ',';
+  s += std::to_string(c.y);
+  s += ')';
+  return s;
 }
 std::string report(const VerifyReport& r) {
   std::string s;
@@ -163,7 +169,9 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
           EXPECT_TRUE(ref.count(key(p)))
               << what << "not a simple taut path: " << show(p) << "\nreference:\n"
               << show(e.paths);
-        if (k > n) EXPECT_EQ(compare_prefix(r.paths, e.paths), "") << what;
+        if (k > n) {
+          EXPECT_EQ(compare_prefix(r.paths, e.paths), "") << what;
+        }
       }
     }
 }
@@ -439,8 +447,9 @@ TEST_P(BundledMaps, BestKOneHundredIsThePrefixOfTwoHundred) {
     const QueryResult b = query(graph, pr.start, pr.goal, 200, SearchKind::best, kBundledCap);
     const VerifyReport v = verify_answer(grid, pr.start, pr.goal, b.paths);
     EXPECT_TRUE(v.ok()) << what << " K=200\n" << report(v);
-    if (a.status != Status::memory_limit)
+    if (a.status != Status::memory_limit) {
       EXPECT_EQ(a.paths.size(), std::min<size_t>(100, b.paths.size())) << what;
+    }
     EXPECT_EQ(compare_prefix(a.paths, b.paths), "") << what << " K=100 against K=200";
     if (HasFailure()) return;
   }
@@ -471,7 +480,9 @@ TEST_P(BundledMaps, OnDemandHeuristicEqualsTheFullDijkstra) {
       EXPECT_EQ(a.paths[j].length, b.paths[j].length) << what << " rank " << j;
     }
     EXPECT_EQ(a.status, b.status) << what;
-    if (a.status != Status::memory_limit) EXPECT_EQ(a.stats.expansions, b.stats.expansions) << what;
+    if (a.status != Status::memory_limit) {
+      EXPECT_EQ(a.stats.expansions, b.stats.expansions) << what;
+    }
     if (HasFailure()) return;
   }
 }
@@ -496,7 +507,9 @@ TEST_P(BundledMaps, BestMatchesTheBoundedEnumeration) {
     EXPECT_EQ(compare_prefix(r.paths, e.paths), "") << what << "\nanswer:\n"
                                                     << show(r.paths) << "reference:\n"
                                                     << show(e.paths);
-    if (r.status == Status::exhausted) EXPECT_EQ(r.paths.size(), e.paths.size()) << what;
+    if (r.status == Status::exhausted) {
+      EXPECT_EQ(r.paths.size(), e.paths.size()) << what;
+    }
     ++compared;
     if (HasFailure()) return;
   }

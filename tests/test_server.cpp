@@ -312,8 +312,9 @@ TEST(Server, KPathsInNonDecreasingLengthOnARealMap) {
     ASSERT_EQ(j["paths"].size(), 25u);
     for (size_t i = 0; i < 25; ++i) {
       EXPECT_EQ(j["paths"][i]["rank"], i);
-      if (i > 0)
+      if (i > 0) {
         EXPECT_LE(j["paths"][i - 1]["length"].get<double>(), j["paths"][i]["length"].get<double>());
+      }
     }
   }
   // Same answer as the library gives directly.
@@ -819,7 +820,9 @@ TEST(Server, TheQueueIsBounded) {
   for (int i = 0; i < 6; ++i) {
     clients.push_back(std::make_unique<Raw>(run.port()));
     clients.back()->send(get_request(kSlowQuery));
-    if (i == 0) ASSERT_TRUE(wait_for([&] { return run.server().stats().running == 1; }, 3000));
+    if (i == 0) {
+      ASSERT_TRUE(wait_for([&] { return run.server().stats().running == 1; }, 3000));
+    }
   }
   int refused = 0;
   for (auto& c : clients) {
