@@ -400,6 +400,7 @@ struct PathsCommand {
   uint64_t max_memory_mb = Budget::kDefaultMemoryMb;
   long long max_partial = 0;
   double max_turn = 0, max_length_ratio = 0;
+  double min_obstacle = 0;
   std::vector<std::string> avoid;
   std::string json, svg, scen, tsv;
   bool svg_graph = false;
@@ -451,6 +452,10 @@ void add_paths_command(CLI::App& app, PathsCommand& c) {
   cmd->add_option("--max-length-ratio", c.max_length_ratio,
                   "Iteration constraint: every path at most R times the optimal length")
       ->type_name("R");
+  cmd->add_option("--min-obstacle", c.min_obstacle,
+                  "Paths that differ only around obstacles smaller than AREA count as one class, "
+                  "the shortest kept (cells; m^2 with a ROS map; measured after --inflate)")
+      ->type_name("AREA");
   cmd->add_option("--avoid", c.avoid,
                   "Point-transfer constraint (repeatable): no segment meets the cell rectangle "
                   "X0,Y0,X1,Y1 (inclusive)")
@@ -540,6 +545,15 @@ bool all_within_bound(const PathsCommand& c) {
   return c.max_length_ratio > 0 && c.cmd->count("-k") == 0;
 }
 
+// --min-obstacle in cells: an area in m^2 on a map with a world frame, else cells; obstacles of
+// fewer cells than the result are small (cells < AREA / resolution^2 exactly when cells <
+// ceil(AREA / resolution^2)).
+size_t min_obstacle_cells(const PathsCommand& c, const io::LoadedMap& map) {
+  const double cells = map.frame ? c.min_obstacle / (map.frame->resolution * map.frame->resolution)
+                                 : c.min_obstacle;
+  return cells >= double(SIZE_MAX / 2) ? SIZE_MAX / 2 : size_t(std::ceil(cells));
+}
+
 QueryOptions query_options(const PathsCommand& c, const std::vector<AvoidRect>& avoid) {
   QueryOptions q;
   q.k = c.k;
@@ -577,6 +591,8 @@ void validate_paths_usage(const PathsCommand& c) {
   if (c.cmd->count("--max-length-ratio") && !(c.max_length_ratio >= 1))
     throw UsageError("--max-length-ratio must be at least 1, found " +
                      format("%g", c.max_length_ratio));
+  if (!std::isfinite(c.min_obstacle) || c.min_obstacle < 0)
+    throw UsageError("--min-obstacle must be an area >= 0, found " + format("%g", c.min_obstacle));
   avoid_cells(c.avoid, c.frame == "world", nullptr);
   if (c.scen.empty()) {
     if (c.start.empty()) throw UsageError("--start X,Y is required (or --scen FILE)");
@@ -652,7 +668,8 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
   const std::vector<io::ScenarioProblem> problems =
       io::read_scenario(c.scen, c.first >= 0 ? size_t(c.first) : SIZE_MAX);
   io::validate_scenario(problems, map.grid, c.scen, map.path);
-  const QueryOptions q = query_options(c, avoid);
+  QueryOptions q = query_options(c, avoid);
+  q.min_obstacle_cells = min_obstacle_cells(c, map);
   RowWriter rows(c.tsv);
   // Progress on stderr only for a person watching it, and not over rows on the same terminal.
   const bool progress = isatty(STDERR_FILENO) && !(rows.to_stdout() && isatty(STDOUT_FILENO));
@@ -724,7 +741,9 @@ int run_paths(const PathsCommand& c) {
   a.goal = *goal;
   a.k = all_within_bound(c) ? 0 : c.k;
   a.search = parse_search_kind(c.search);
-  a.result = find_paths(g.graph, *start, *goal, query_options(c, avoid));
+  QueryOptions q = query_options(c, avoid);
+  q.min_obstacle_cells = min_obstacle_cells(c, map);
+  a.result = find_paths(g.graph, *start, *goal, q);
   a.graph_nodes = g.graph.node_count();
   a.graph_edges = g.graph.edge_count();
   a.map_ms = map_ms;

@@ -533,7 +533,7 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
               const std::string& search, double time_limit_ms, long long max_memory_mb,
               long long max_partial_paths, const EventArg& cancel, std::optional<double> max_turn,
               std::optional<double> max_length_ratio, const RectsArg& avoid,
-              const std::string& frame) {
+              const std::string& frame, double min_obstacle) {
   if (k && *k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(*k));
   if (search != "best" && search != "paper")
     throw py::value_error("search must be 'best' or 'paper', got '" + search + "'");
@@ -556,6 +556,8 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
                           num_text(*max_length_ratio));
   if (frame != "grid" && frame != "world")
     throw py::value_error("frame must be 'grid' (cells) or 'world' (metres), got '" + frame + "'");
+  if (!std::isfinite(min_obstacle) || min_obstacle < 0)
+    throw py::value_error("min_obstacle must be an area >= 0, got " + num_text(min_obstacle));
   const WorldFrame* world_frame = g.map && g.map->frame ? &*g.map->frame : nullptr;
   if (frame == "world" && !world_frame)
     throw py::value_error(
@@ -579,6 +581,10 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
   q.constraints.max_turn_deg = max_turn.value_or(0);
   q.constraints.max_length_ratio = max_length_ratio.value_or(0);
   q.constraints.avoid = avoid_arg(avoid.obj, in_metres);
+  // An area in m^2 with frame='world', else cells (obstacles of fewer cells are small).
+  const double min_cells =
+      in_metres ? min_obstacle / (in_metres->resolution * in_metres->resolution) : min_obstacle;
+  q.min_obstacle_cells = min_cells >= 1e15 ? size_t{1} << 50 : size_t(std::ceil(min_cells));
   if (!cancel.obj.is_none() && !py::hasattr(cancel.obj, "is_set"))
     throw py::type_error("cancel must have an is_set() method (a threading.Event), got " +
                          repr_text(cancel.obj));
@@ -951,6 +957,7 @@ PYBIND11_MODULE(_taut, m) {
            py::arg("max_partial_paths") = 0, py::arg("cancel") = py::none(),
            py::arg("max_turn") = py::none(), py::arg("max_length_ratio") = py::none(),
            py::arg("avoid") = py::tuple(), py::arg("frame") = "grid",
+           py::arg("min_obstacle") = 0.0,
            "Up to k paths from the centre of the start cell to that of the goal, each in its\n"
            "own homotopy class (the options of `taut paths`).\n"
            "\n"
@@ -968,6 +975,8 @@ PYBIND11_MODULE(_taut, m) {
            "avoid: rectangles (x0, y0, x1, y1) no segment may touch: cells, inclusive; with\n"
            "  frame='world' metres, taken as the cells that cover it (cells_covering).\n"
            "frame: 'grid' (cells) or 'world' (metres; needs a map with a world frame).\n"
+           "min_obstacle: paths that differ only around obstacles smaller than this area\n"
+           "  count as one class, the shortest kept (cells; m^2 with frame='world').\n"
            "\n"
            "A budget that runs out returns the paths found by then, with status 'time_limit'\n"
            "or 'memory_limit'. Ctrl-C interrupts a search run from the main thread within\n"

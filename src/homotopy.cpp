@@ -6,7 +6,7 @@
 
 namespace taut {
 
-HomotopyWords::HomotopyWords(const Grid& grid)
+HomotopyWords::HomotopyWords(const Grid& grid, size_t min_cells)
     : width_(grid.width()), slope_(2 * int64_t{grid.height()} + 3) {
   const int w = grid.width(), h = grid.height();
   std::vector<bool> seen(size_t(w) * size_t(h), false);
@@ -16,11 +16,13 @@ HomotopyWords::HomotopyWords(const Grid& grid)
     for (int x = 0; x < w; ++x) {
       if (!grid.blocked(x, y) || seen[size_t(y) * w + x]) continue;
       bool touches_border = false;
+      size_t cells = 0;
       seen[size_t(y) * w + x] = true;
       stack.push_back({x, y});
       while (!stack.empty()) {
         const Cell c = stack.back();
         stack.pop_back();
+        ++cells;
         if (c.x == 0 || c.y == 0 || c.x == w - 1 || c.y == h - 1) touches_border = true;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -32,7 +34,7 @@ HomotopyWords::HomotopyWords(const Grid& grid)
             stack.push_back({nx, ny});
           }
       }
-      if (!touches_border) rays_.push_back(centre_point({x, y}));
+      if (!touches_border && cells >= min_cells) rays_.push_back(centre_point({x, y}));
     }
 
   // Within the map a ray stays in its cell column, so bucket by column; inside a column keep

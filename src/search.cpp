@@ -9,9 +9,12 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+
+#include "taut/homotopy.hpp"
 
 namespace taut {
 
@@ -441,7 +444,10 @@ class Search {
         ws_(ws),
         res_(result),
         want_(options.unlimited_k ? std::numeric_limits<size_t>::max() : size_t(options.k)),
-        clock_start_(std::chrono::steady_clock::now()) {}
+        clock_start_(std::chrono::steady_clock::now()) {
+    if (options.min_obstacle_cells > 1)
+      merge_ = std::make_unique<HomotopyWords>(graph.grid(), options.min_obstacle_cells);
+  }
 
   void connect();
   void run();
@@ -558,6 +564,9 @@ class Search {
   bool stopped_ = false;
   uint64_t expansions_at_path_ = 0;  // expansions when the last complete path was taken
   uint32_t ladder_ = 0;  // raises at the third budget or later since a new path or dead region
+  // min_obstacle_cells: the words without the small obstacles, and those of the paths kept.
+  std::unique_ptr<HomotopyWords> merge_;
+  std::set<HomotopyWords::Word> merged_;
   uint64_t bound_after_ = 0;         // simple_bound_after, or 0 when the start sees the goal
   uint32_t ticks_ = 0;               // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
@@ -1140,6 +1149,9 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
 
 void Search::record(uint32_t id) {
   load_chain(id);
+  // With small obstacles merged, a path whose word without them was taken already is skipped:
+  // paths come out shortest first, so the one kept of each group is its shortest.
+  if (merge_ && !merged_.insert(merge_->word(ws_.chain)).second) return;
   res_.paths.push_back({ws_.chain, ws_.arena[id].g, elapsed_ms()});
 }
 

@@ -285,6 +285,16 @@ class Paths(Base):
         self.assertIn("[0.5, 2.5], [2, ", paths_text)
         self.assertNotIn("2.0", paths_text)
 
+    def test_min_obstacle_merges_classes_around_small_obstacles(self):
+        # BLOCK's one obstacle has 2 cells: smaller than 3, above and below are one class.
+        _, a = self.answer("-k", "5", "--min-obstacle", "2")
+        self.assertEqual(len(a["paths"]), 2)
+        _, a = self.answer("-k", "5", "--min-obstacle", "3")
+        self.assertEqual((len(a["paths"]), a["status"]), (1, "exhausted"))
+        rc, _, err = run("paths", BLOCK, "--start", "0,2", "--goal", "6,2", "--min-obstacle", "-1")
+        self.assertEqual(rc, 2)
+        self.assertIn("--min-obstacle must be an area >= 0", err)
+
     def test_deterministic_without_timing(self):
         a, _ = self.answer("--no-timing")
         b, _ = self.answer("--no-timing")

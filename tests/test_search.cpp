@@ -165,6 +165,56 @@ TEST(Search, ClassSignaturesFollowAMovingStart) {
   }
 }
 
+// With small obstacles merged, the answer is the first path of each group of classes that
+// differ only around small obstacles, in the order of the full answer, and no two of its paths
+// differ only by a small obstacle.
+TEST(Search, SmallObstaclesMergeClasses) {
+  const Grid grid = test::grid_from_rows({
+      "............",
+      "..@.....@...",
+      "............",
+      ".....###....",
+      ".....###....",
+      "............",
+      "...@....@...",
+      "............",
+  });
+  const TangentGraph g = TangentGraph::build(grid);
+  const Cell s{0, 4}, t{11, 4};
+  QueryOptions all;
+  all.k = 400;
+  const QueryResult full = find_paths(g, s, t, all);
+  ASSERT_EQ(full.status, Status::exhausted);
+  for (const size_t min_cells : {size_t{2}, size_t{6}, size_t{7}}) {
+    SCOPED_TRACE(min_cells);
+    const HomotopyWords merged(grid, min_cells);
+    std::vector<const Path*> firsts;
+    std::set<HomotopyWords::Word> seen;
+    for (const Path& p : full.paths)
+      if (seen.insert(merged.word(p.points)).second) firsts.push_back(&p);
+    QueryOptions opt;
+    opt.k = 5;
+    opt.min_obstacle_cells = min_cells;
+    const QueryResult r = find_paths(g, s, t, opt);
+    ASSERT_EQ(r.paths.size(), std::min<size_t>(5, firsts.size()));
+    std::set<HomotopyWords::Word> words;
+    for (size_t i = 0; i < r.paths.size(); ++i) {
+      EXPECT_EQ(r.paths[i].points, firsts[i]->points) << i;
+      EXPECT_TRUE(words.insert(merged.word(r.paths[i].points)).second) << i;
+    }
+  }
+  // From 2 to 6 cells only the big obstacle (6 cells) counts: around it above or below (simple
+  // paths cannot wind around it), two groups, and the search proves there are no more.
+  QueryOptions opt;
+  opt.k = 5;
+  opt.min_obstacle_cells = 6;
+  const QueryResult r = find_paths(g, s, t, opt);
+  EXPECT_EQ(r.paths.size(), 2u);
+  EXPECT_EQ(r.status, Status::exhausted);
+  opt.min_obstacle_cells = 7;  // no obstacle is large: one group
+  EXPECT_EQ(find_paths(g, s, t, opt).paths.size(), 1u);
+}
+
 TEST(Search, BudgetsStopTheSearch) {
   const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
   const TangentGraph g = TangentGraph::build(grid);

@@ -33,7 +33,10 @@ class HomotopyWords {
  public:
   using Word = std::vector<int32_t>;
 
-  explicit HomotopyWords(const Grid& grid);
+  /// Obstacles of fewer than `min_cells` cells get no ray: words then ignore them, so paths
+  /// that differ only around such small obstacles have equal words (QueryOptions::
+  /// min_obstacle_cells).
+  explicit HomotopyWords(const Grid& grid, size_t min_cells = 0);
 
   /// Number of obstacles (rays).
   size_t obstacle_count() const { return rays_.size(); }

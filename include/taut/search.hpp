@@ -77,6 +77,11 @@ struct QueryOptions {
   /// 0 tries it on every one. A tuning knob: the answer is the same for every value.
   uint64_t simple_bound_after = 64;
   Constraints constraints;
+  /// Paths that differ only around obstacles (8-connected groups of blocked cells not joined to
+  /// the border) of fewer cells than this count as one class: of each such group of classes only
+  /// the shortest path is returned, and k counts groups. 0 or 1: every obstacle counts (the
+  /// default). Sensor specks on a SLAM map otherwise make classes a few centimetres apart.
+  size_t min_obstacle_cells = 0;
 };
 
 /// @brief Counters of one query.

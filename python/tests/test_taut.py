@@ -600,3 +600,14 @@ def test_signatures_name_distinct_classes_and_follow_a_moving_start(berlin):
     moved = (int((a[0] + (b[0] - a[0]) / 4)), int((a[1] + (b[1] - a[1]) / 4)))
     again = graph.find_paths(moved, (109, 214), k=10)
     assert again[0].signature == first[0].signature
+
+
+def test_min_obstacle_merges_classes_around_small_obstacles(berlin):
+    _, graph = berlin
+    full = graph.find_paths((59, 72), (109, 214), k=10)
+    assert len(graph.find_paths((59, 72), (109, 214), k=10, min_obstacle=1)) == 10
+    # Nothing is large: one group, whose shortest path is the shortest path.
+    one = graph.find_paths((59, 72), (109, 214), k=1, min_obstacle=1e9)
+    assert [p.signature for p in one] == [full[0].signature]
+    with pytest.raises(ValueError, match="min_obstacle"):
+        graph.find_paths((59, 72), (109, 214), min_obstacle=-1)
