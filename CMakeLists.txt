@@ -119,11 +119,14 @@ add_custom_command(OUTPUT ${TAUT_WEB_HEADER}
   DEPENDS ${TAUT_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding web/ into the viewer" VERBATIM)
 find_package(ZLIB REQUIRED)
-add_library(taut_server STATIC src/io/server.cpp src/io/server_http.cpp ${TAUT_WEB_HEADER})
-target_include_directories(taut_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(taut_server PUBLIC taut PRIVATE ZLIB::ZLIB)
+# Not installed: its headers are private, next to its sources in src/viewer/ (namespace
+# taut::viewer), included as "viewer/NAME.hpp" by the program, its tests and its fuzz target.
+add_library(taut_viewer STATIC src/viewer/server.cpp src/viewer/server_http.cpp ${TAUT_WEB_HEADER})
+target_include_directories(taut_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(taut_viewer PUBLIC taut PRIVATE ZLIB::ZLIB)
 target_sources(taut_cli PRIVATE apps/serve.cpp)
-target_link_libraries(taut_cli PRIVATE taut_server)
+target_link_libraries(taut_cli PRIVATE taut_viewer)
 
 if(TAUT_BUILD_EXAMPLES)
   add_executable(example_paths examples/paths.cpp)
@@ -170,9 +173,7 @@ install(TARGETS taut EXPORT tautTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # its include directory: INSTALL_INTERFACE above
 install(TARGETS taut_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
-# The viewer's server headers are not public (taut_server is not installed).
-install(DIRECTORY include/taut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  REGEX "/io/server(_http)?\\.hpp$" EXCLUDE)
+install(DIRECTORY include/taut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the public headers
 set(TAUT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/taut)
 install(EXPORT tautTargets NAMESPACE taut:: DESTINATION ${TAUT_CMAKE_DIR})
 configure_package_config_file(cmake/tautConfig.cmake.in

@@ -17,7 +17,7 @@ void add_serve_options(CLI::App& cmd, ServeArgs& args) {
   cmd.add_option("--port", args.port, "Port to listen on (0: any free port, printed)")
       ->check(CLI::Range(0, 65535))
       ->default_str(std::to_string(args.port));
-  io::ServeLimits& l = args.limits;
+  viewer::ServeLimits& l = args.limits;
   cmd.add_option("--max-k", l.max_k, "Largest k a request may ask for")
       ->check(CLI::Range(1, 1 << 20))
       ->default_str(std::to_string(l.max_k));
@@ -45,7 +45,7 @@ std::string url_host(const std::string& host) {
 }  // namespace
 
 int run_server(const ServeArgs& args, std::shared_ptr<const TangentGraph> graph,
-               io::ServedMap map) {
+               viewer::ServedMap map) {
   // Block the stop signals in every thread (the server's threads inherit the mask) and take
   // them in one thread with sigwait, where calling stop() is safe.
   sigset_t stop_signals;
@@ -56,7 +56,7 @@ int run_server(const ServeArgs& args, std::shared_ptr<const TangentGraph> graph,
 
   const size_t nodes = graph->node_count(), edges = graph->edge_count();
   const std::string map_file = map.file;
-  io::ViewerServer server(std::move(graph), std::move(map), args.limits);
+  viewer::ViewerServer server(std::move(graph), std::move(map), args.limits);
   int port = 0;
   try {
     port = server.bind(args.host, args.port);
@@ -64,7 +64,7 @@ int run_server(const ServeArgs& args, std::shared_ptr<const TangentGraph> graph,
     std::cerr << "taut: " << e.what() << "\n";
     return 2;
   }
-  if (!io::is_loopback_host(args.host))
+  if (!viewer::is_loopback_host(args.host))
     std::cerr << "taut: warning: listening on " << args.host
               << ", not loopback: anyone who can reach this address can use the viewer\n";
   std::cout << "taut serve: " << map_file << " (" << nodes << " nodes, " << edges

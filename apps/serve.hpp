@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "taut/io/server.hpp"
 #include "taut/tangent_graph.hpp"
+#include "viewer/server.hpp"
 
 namespace taut::app {
 
@@ -16,7 +16,7 @@ namespace taut::app {
 struct ServeArgs {
   std::string host = "127.0.0.1";
   int port = 8080;
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
 };
 
 /// Adds --host, --port and the limit options to the `serve` subcommand.
@@ -24,6 +24,7 @@ void add_serve_options(CLI::App& cmd, ServeArgs& args);
 
 /// Serves the viewer on the graph until SIGINT or SIGTERM. Returns the exit code: 0 after a
 /// clean stop, 2 when the address cannot be used.
-int run_server(const ServeArgs& args, std::shared_ptr<const TangentGraph> graph, io::ServedMap map);
+int run_server(const ServeArgs& args, std::shared_ptr<const TangentGraph> graph,
+               viewer::ServedMap map);
 
 }  // namespace taut::app

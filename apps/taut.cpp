@@ -848,7 +848,7 @@ int run_check(const CheckCommand& c) {
   return kNoPath;
 }
 
-// ---- taut serve (the server is apps/serve.cpp and src/io/server.cpp) ----
+// ---- taut serve (the server is apps/serve.cpp and src/viewer/server.cpp) ----
 
 struct ServeCommand {
   MapArgs map;

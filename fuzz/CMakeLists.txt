@@ -18,7 +18,7 @@ foreach(t IN LISTS TAUT_FUZZ_TARGETS)
 endforeach()
 # The viewer server's request handler, without sockets.
 add_executable(fuzz_server fuzz_server.cpp)
-target_link_libraries(fuzz_server PRIVATE taut_fuzz_ref taut_server)
+target_link_libraries(fuzz_server PRIVATE taut_fuzz_ref taut_viewer)
 target_link_options(fuzz_server PRIVATE -fsanitize=fuzzer)
 list(APPEND TAUT_FUZZ_TARGETS fuzz_server)
 add_custom_target(fuzz_all DEPENDS ${TAUT_FUZZ_TARGETS})

@@ -5,21 +5,21 @@
 
 #include "fuzz_common.hpp"
 #include "taut/io/json.hpp"
-#include "taut/io/server.hpp"
-#include "taut/io/server_http.hpp"
+#include "viewer/server.hpp"
+#include "viewer/server_http.hpp"
 
 namespace {
 
-const taut::io::ViewerServer& server() {
+const taut::viewer::ViewerServer& server() {
   static const auto s = [] {
-    taut::io::ServeLimits limits;
+    taut::viewer::ServeLimits limits;
     limits.max_time_limit_ms = 20;
     limits.max_k = 50;
     limits.max_memory_mb = 2;
     auto graph =
         std::make_shared<const taut::TangentGraph>(taut::TangentGraph::build(taut::fuzz::fixed_grid(2)));
-    return std::make_unique<taut::io::ViewerServer>(graph, taut::io::ServedMap{"fuzz.map", {}, 1},
-                                                    limits);
+    return std::make_unique<taut::viewer::ViewerServer>(
+        graph, taut::viewer::ServedMap{"fuzz.map", {}, 1}, limits);
   }();
   return *s;
 }
@@ -29,19 +29,19 @@ const taut::io::ViewerServer& server() {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace taut;
   std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  const io::HttpLimits limits;
+  const viewer::HttpLimits limits;
   for (int n = 0; n < 16 && !bytes.empty(); ++n) {
-    io::HttpRequest req;
-    const io::HttpParse p = io::parse_http_request(bytes, limits, req);
-    if (p.state == io::HttpParse::State::incomplete) break;
-    if (p.state == io::HttpParse::State::error) {
+    viewer::HttpRequest req;
+    const viewer::HttpParse p = viewer::parse_http_request(bytes, limits, req);
+    if (p.state == viewer::HttpParse::State::incomplete) break;
+    if (p.state == viewer::HttpParse::State::error) {
       fuzz::require(p.status >= 400 && p.status <= 505, "parse error without a 4xx/5xx status");
       fuzz::require(!p.message.empty() && p.message.find('\n') == std::string::npos,
                     "parse error message empty or on several lines");
       break;
     }
     fuzz::require(p.consumed > 0 && p.consumed <= bytes.size(), "consumed outside the buffer");
-    const io::HttpResponse r = server().respond(req);
+    const viewer::HttpResponse r = server().respond(req);
     fuzz::require(r.status == 200 || (r.status >= 400 && r.status <= 503), "unexpected status");
     const std::string head = r.head();
     fuzz::require(head.rfind("HTTP/1.1 ", 0) == 0 && head.size() >= 4 &&

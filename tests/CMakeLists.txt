@@ -37,7 +37,7 @@ endforeach()
 target_link_libraries(test_baselines PRIVATE taut_baselines)
 
 # ---- the viewer: its API through an HTTP client, and the page in headless Chromium ----
-target_link_libraries(test_server PRIVATE taut_server PkgConfig::HTTPLIB)
+target_link_libraries(test_server PRIVATE taut_viewer PkgConfig::HTTPLIB)
 find_program(TAUT_NODE node)
 if(TAUT_NODE)
   # Exit 77 (skipped) only when Chromium is not installed; scripts/setup.sh installs it and runs
@@ -75,7 +75,7 @@ foreach(f IN LISTS TAUT_FUZZ_SOURCES)
   list(APPEND TAUT_FUZZ_REPLAY_SOURCES ${src})
 endforeach()
 add_executable(test_fuzz_replay ${TAUT_FUZZ_REPLAY_SOURCES})
-target_link_libraries(test_fuzz_replay PRIVATE taut_testlib taut_server GTest::gtest_main)
+target_link_libraries(test_fuzz_replay PRIVATE taut_testlib taut_viewer GTest::gtest_main)
 target_compile_definitions(test_fuzz_replay PRIVATE
   TAUT_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz"
   TAUT_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions")

@@ -21,9 +21,9 @@
 #include "taut/io/json.hpp"
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
-#include "taut/io/server.hpp"
-#include "taut/io/server_http.hpp"
 #include "taut/search.hpp"
+#include "viewer/server.hpp"
+#include "viewer/server_http.hpp"
 
 namespace taut {
 namespace {
@@ -33,7 +33,7 @@ using io::Json;
 // A server on an ephemeral loopback port, serving from a thread until the fixture ends.
 class Running {
  public:
-  Running(std::shared_ptr<const TangentGraph> graph, std::string name, io::ServeLimits limits = {})
+  Running(std::shared_ptr<const TangentGraph> graph, std::string name, viewer::ServeLimits limits = {})
       : server_(std::move(graph), {std::move(name), std::nullopt, 12.5}, limits) {
     port_ = server_.bind("127.0.0.1", 0);
     thread_ = std::thread([this] { server_.listen(); });
@@ -47,11 +47,11 @@ class Running {
     c.set_read_timeout(120, 0);
     return c;
   }
-  io::ViewerServer& server() { return server_; }
+  viewer::ViewerServer& server() { return server_; }
   int port() const { return port_; }
 
  private:
-  io::ViewerServer server_;
+  viewer::ViewerServer server_;
   int port_ = 0;
   std::thread thread_;
 };
@@ -250,7 +250,7 @@ TEST(Server, ARosMapAnswersInTheWorldFrameToo) {
   ASSERT_TRUE(map.frame);
   auto graph = std::make_shared<const TangentGraph>(TangentGraph::build(map.grid));
   Running run(graph, "office.yaml");
-  io::ViewerServer framed(graph, {"office.yaml", map.frame, 12.5});
+  viewer::ViewerServer framed(graph, {"office.yaml", map.frame, 12.5});
   const int port = framed.bind("127.0.0.1", 0);
   std::thread serving([&] { framed.listen(); });
   httplib::Client c("127.0.0.1", port);
@@ -437,7 +437,7 @@ TEST(Server, MapGraphSvgAndAssets) {
     ASSERT_TRUE(res) << path;
     EXPECT_EQ(res->status, 200) << path;
     EXPECT_EQ(res->get_header_value("Content-Type").rfind(type, 0), 0u) << path;
-    EXPECT_EQ(res->body, std::string(io::embedded_assets().at(path).content)) << path;
+    EXPECT_EQ(res->body, std::string(viewer::embedded_assets().at(path).content)) << path;
     EXPECT_FALSE(res->body.empty());
   }
   // Nothing but the embedded assets: no file from a request's path.
@@ -449,7 +449,7 @@ TEST(Server, MapGraphSvgAndAssets) {
 }
 
 TEST(Server, GraphListIsCapped) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_graph_edges = 100;
   Running run(berlin(), "Berlin_1_256.map", limits);
   auto c = run.client();
@@ -534,7 +534,7 @@ TEST(Server, ASlowRequestDoesNotBlockOthersAndStopCancelsIt) {
     for (int x = 0; x < 40; ++x) row += x % 4 == 2 && y % 4 == 2 ? '@' : '.';
     rows.push_back(row);
   }
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
   auto run = std::make_unique<Running>(graph_of(rows), "pillars.map", limits);
   std::atomic<bool> slow_done{false};
@@ -569,21 +569,21 @@ TEST(Server, ASlowRequestDoesNotBlockOthersAndStopCancelsIt) {
 
 TEST(Server, ABusyPortIsAnError) {
   Running run(graph_of({"..."}), "line.map");
-  io::ViewerServer second(graph_of({"..."}), {"line.map", std::nullopt, 0});
+  viewer::ViewerServer second(graph_of({"..."}), {"line.map", std::nullopt, 0});
   EXPECT_THROW(second.bind("127.0.0.1", run.port()), std::runtime_error);
 }
 
 TEST(Server, LoopbackHosts) {
   for (const char* h : {"127.0.0.1", "127.1.2.3", "localhost", "LocalHost", "::1", "[::1]"})
-    EXPECT_TRUE(io::is_loopback_host(h)) << h;
+    EXPECT_TRUE(viewer::is_loopback_host(h)) << h;
   for (const char* h : {"0.0.0.0", "::", "192.168.1.2", "example.com", "128.0.0.1", ""})
-    EXPECT_FALSE(io::is_loopback_host(h)) << h;
+    EXPECT_FALSE(viewer::is_loopback_host(h)) << h;
 }
 
 // ---- hostile clients (all on loopback, every loop bounded in count and time) ----
 
 TEST(Server, SlowlorisIsCutByTheWholeRequestDeadline) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.request_timeout_ms = 800;
   Running run(graph_of({"....", "....", "...."}), "tiny.map", limits);
   // 8 connections (as many as workers) each send one header line every 150 ms: each line
@@ -622,10 +622,10 @@ TEST(Server, SlowlorisIsCutByTheWholeRequestDeadline) {
 }
 
 TEST(Server, StopsWithinASecondCancellingSearchesAndSlowClients) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
-  auto server = std::make_unique<io::ViewerServer>(
-      pillars(), io::ServedMap{"pillars.map", std::nullopt, 0}, limits);
+  auto server = std::make_unique<viewer::ViewerServer>(
+      pillars(), viewer::ServedMap{"pillars.map", std::nullopt, 0}, limits);
   const int port = server->bind("127.0.0.1", 0);
   std::thread serving([&] { server->listen(); });
   std::vector<std::unique_ptr<Raw>> clients;
@@ -694,7 +694,7 @@ TEST(Server, HeaderFloodIsCutAtTheCaps) {
 }
 
 TEST(Server, IdleConnectionsDoNotDelayACheapQuery) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.idle_timeout_ms = 60'000;  // so they stay: only the cap and eviction can help
   Running run(graph_of({"....", "....", "...."}), "tiny.map", limits);
   std::vector<std::unique_ptr<Raw>> idle;
@@ -722,7 +722,7 @@ TEST(Server, IdleConnectionsDoNotDelayACheapQuery) {
 }
 
 TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 10'000;
   Running run(pillars(), "pillars.map", limits);
   // 16 slow queries at once, from 16 connections: at most threads - threads/4 = 6 run long,
@@ -763,7 +763,7 @@ TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
 }
 
 TEST(Server, AnAbandonedSearchIsCancelled) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
   Running run(pillars(), "pillars.map", limits);
   {
@@ -781,7 +781,7 @@ TEST(Server, AnAbandonedSearchIsCancelled) {
 // request's connection (a FIN, or a reset), with the browser's headers. Each way, the search is
 // cancelled at once, and the server goes on answering.
 TEST(Server, AnAbortedFetchCancelsItsSearch) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
   Running run(pillars(), "pillars.map", limits);
   const std::string browser =
@@ -810,7 +810,7 @@ TEST(Server, AnAbortedFetchCancelsItsSearch) {
 }
 
 TEST(Server, TheQueueIsBounded) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
   limits.threads = 1;
   limits.max_queue = 2;
@@ -837,7 +837,7 @@ TEST(Server, TheQueueIsBounded) {
 }
 
 TEST(Server, HeadAnswersWithoutSearching) {
-  io::ServeLimits limits;
+  viewer::ServeLimits limits;
   limits.max_time_limit_ms = 600'000;
   Running run(pillars(), "pillars.map", limits);
   Raw r(run.port());
@@ -951,7 +951,7 @@ TEST(Server, PipelinedRequestsAreAllAnswered) {
 }
 
 TEST(Server, AnEmptyHostIsRefused) {
-  io::ViewerServer s(graph_of({"..."}), {"line.map", std::nullopt, 0});
+  viewer::ViewerServer s(graph_of({"..."}), {"line.map", std::nullopt, 0});
   try {
     s.bind("", 0);
     FAIL() << "bind(\"\") succeeded";
@@ -961,30 +961,30 @@ TEST(Server, AnEmptyHostIsRefused) {
 }
 
 TEST(Server, RespondWithoutSockets) {
-  io::ViewerServer s(graph_of({"...", ".@.", "..."}), {"tiny.map", std::nullopt, 0});
-  io::HttpRequest req;
+  viewer::ViewerServer s(graph_of({"...", ".@.", "..."}), {"tiny.map", std::nullopt, 0});
+  viewer::HttpRequest req;
   const std::string bytes = get_request("/api/paths?start=0,1&goal=2,1");
-  const io::HttpParse p = io::parse_http_request(bytes, {}, req);
-  ASSERT_EQ(p.state, io::HttpParse::State::complete);
+  const viewer::HttpParse p = viewer::parse_http_request(bytes, {}, req);
+  ASSERT_EQ(p.state, viewer::HttpParse::State::complete);
   EXPECT_EQ(p.consumed, bytes.size());
-  const io::HttpResponse r = s.respond(req);
+  const viewer::HttpResponse r = s.respond(req);
   EXPECT_EQ(r.status, 200);
   EXPECT_EQ(Json::parse(r.body_view())["paths"].size(), 2u);
   // Incomplete, then each bound.
-  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\n", {}, req).state,
-            io::HttpParse::State::incomplete);
-  EXPECT_EQ(io::parse_http_request("GET / HTTP/1.1\r\n\r\n", {}, req).status, 400);  // no Host
-  EXPECT_EQ(io::parse_http_request("GET / HTTP/2.0\r\n\r\n", {}, req).status, 505);
-  EXPECT_EQ(io::parse_http_request(
+  EXPECT_EQ(viewer::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\n", {}, req).state,
+            viewer::HttpParse::State::incomplete);
+  EXPECT_EQ(viewer::parse_http_request("GET / HTTP/1.1\r\n\r\n", {}, req).status, 400);  // no Host
+  EXPECT_EQ(viewer::parse_http_request("GET / HTTP/2.0\r\n\r\n", {}, req).status, 505);
+  EXPECT_EQ(viewer::parse_http_request(
                 "GET / HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n", {}, req)
                 .status,
             501);
   EXPECT_EQ(
-      io::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {}, req)
+      viewer::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {}, req)
           .status,
       413);
   EXPECT_EQ(
-      io::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
+      viewer::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
       414);
 }
 

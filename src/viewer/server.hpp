@@ -1,4 +1,4 @@
-// taut/io/server.hpp: the viewer's HTTP server (docs/viewer.md): one page and a small JSON API.
+// viewer/server.hpp: the viewer's HTTP server (docs/viewer.md): one page and a small JSON API.
 #pragma once
 
 #include <cstddef>
@@ -10,11 +10,11 @@
 #include <utility>
 #include <vector>
 
-#include "taut/io/server_http.hpp"
+#include "server_http.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/world_frame.hpp"
 
-namespace taut::io {
+namespace taut::viewer {
 
 /// @brief The caps that keep one client from exhausting the server (docs/viewer.md, "Safety
 /// limits").
@@ -118,4 +118,4 @@ struct Asset {
 };
 const std::map<std::string, Asset, std::less<>>& embedded_assets();
 
-}  // namespace taut::io
+}  // namespace taut::viewer

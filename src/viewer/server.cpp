@@ -1,6 +1,6 @@
 // server.cpp: the viewer's HTTP server: the API answers, the embedded assets, and the event loop
 // that reads requests on one thread and runs searches on a bounded pool (docs/viewer.md).
-#include "taut/io/server.hpp"
+#include "server.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -33,7 +33,15 @@
 #include "taut/search.hpp"
 #include "taut_web_assets.hpp"  // generated from web/ by cmake/embed.cmake
 
-namespace taut::io {
+namespace taut::viewer {
+
+// The answer JSON and SVG writers of io/, as taut paths writes them.
+using io::AnswerInfo;
+using io::answer_to_json;
+using io::answer_to_svg;
+using io::format_json;
+using io::Json;
+using io::SvgOptions;
 
 namespace {
 
@@ -1285,4 +1293,4 @@ void ViewerServer::stop() {
   impl_->wake();
 }
 
-}  // namespace taut::io
+}  // namespace taut::viewer

@@ -1,6 +1,6 @@
 // server_http.cpp: the viewer server's HTTP/1.1 layer: bounded request parsing, target decoding,
-// response heads and gzip (taut/io/server_http.hpp).
-#include "taut/io/server_http.hpp"
+// response heads and gzip (server_http.hpp).
+#include "server_http.hpp"
 
 #include <zlib.h>
 
@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-namespace taut::io {
+namespace taut::viewer {
 
 namespace {
 
@@ -333,4 +333,4 @@ std::string gzip_compress(std::string_view data, int level) {
   return out;
 }
 
-}  // namespace taut::io
+}  // namespace taut::viewer

@@ -1,4 +1,4 @@
-// taut/io/server_http.hpp: the viewer server's HTTP/1.1 layer (docs/viewer.md, "Safety limits"):
+// viewer/server_http.hpp: the viewer server's HTTP/1.1 layer (docs/viewer.md, "Safety limits"):
 // framing and parsing one request from bytes with every size bounded, decoding its target, and
 // the head of a response. No sockets here: the fuzz target (fuzz/fuzz_server.cpp) and the tests
 // feed bytes directly.
@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace taut::io {
+namespace taut::viewer {
 
 /// @brief The bounds on one request's bytes; each is checked before the bytes are kept.
 struct HttpLimits {
@@ -87,4 +87,4 @@ struct HttpResponse {
 /// Gzip (RFC 1952) of `data` at zlib level `level` (1 fastest .. 9 smallest).
 std::string gzip_compress(std::string_view data, int level);
 
-}  // namespace taut::io
+}  // namespace taut::viewer
