@@ -1287,70 +1287,50 @@ void Search::best_first() {
 }
 
 void Search::paper() {
-  // Algorithm 11: layers of at most K partial paths with the smallest f; the rest wait in a
-  // secondary queue ordered by f and refill a layer that has fewer than K.
+  // Algorithm 11 as the authors' code runs it: one queue of every partial path made, ordered by
+  // f = g + |v t| (never cleared); each round takes the K - r cheapest of it (r: paths found so
+  // far) as its layer and expands all of them, their children joining the queue. A complete
+  // path is recorded when its parent's layer makes it (its f is its parent's: the straight line
+  // is exact for a finish the goal sees). The first layer is every segment from the start.
   auto& layer = ws_.layer;
-  auto& secondary = ws_.secondary;
-  const size_t width = std::min<size_t>(want_, size_t(1) << 20);
-  std::vector<HeapEntry> candidates;
-  auto fill = [&](std::vector<HeapEntry>& cand) {
-    layer.clear();
-    if (cand.size() > width) {
-      std::nth_element(cand.begin(), cand.begin() + width, cand.end(),
-                       [](const HeapEntry& a, const HeapEntry& b) { return b < a; });
-      for (size_t i = width; i < cand.size(); ++i) {
-        if (stop_now()) return;  // a layer's leftovers can be millions: keep to the budget
-        secondary.push_back(cand[i]);
-        std::push_heap(secondary.begin(), secondary.end());
-      }
-      cand.resize(width);
+  auto& open = ws_.secondary;
+  auto take = [&](uint32_t child, double f) {
+    if (ws_.arena[child].vertex == kGoal) {
+      if (res_.paths.size() < want_) record(child);
+      return;
     }
-    std::sort(cand.begin(), cand.end(),
-              [](const HeapEntry& a, const HeapEntry& b) { return b < a; });
-    for (const auto& c : cand) layer.push_back(c.id);
-    while (layer.size() < width && !secondary.empty()) {
-      std::pop_heap(secondary.begin(), secondary.end());
-      layer.push_back(secondary.back().id);
-      secondary.pop_back();
-    }
+    open.push_back({f, child});
+    std::push_heap(open.begin(), open.end());
   };
-  // The first layer: the start's segments; complete paths are recorded as they are found.
-  candidates.clear();
+  layer.clear();
   for (const HeapEntry& e : ws_.heap) {
     if (ws_.arena[e.id].vertex == kGoal) {
       record(e.id);
     } else {
-      candidates.push_back(e);
+      layer.push_back(e.id);
     }
   }
   ws_.heap.clear();
-  if (res_.paths.size() >= want_) {
-    res_.status = Status::k_reached;
-    return;
-  }
-  fill(candidates);
-  if (stopped_) return;
-  while (!layer.empty()) {
-    candidates.clear();
+  while (res_.paths.size() < want_) {
     for (const uint32_t id : layer) {
       if (stop_now()) return;
-      auto take = [&](uint32_t child, double f) {
-        if (ws_.arena[child].vertex == kGoal) {
-          if (res_.paths.size() < want_) record(child);
-        } else {
-          candidates.push_back({f, child});
-        }
-      };
       expand_any(id, false, take);
-      if (res_.paths.size() >= want_) {
-        res_.status = Status::k_reached;
-        return;
-      }
+      if (res_.paths.size() >= want_) break;
     }
-    fill(candidates);
-    if (stopped_) return;
+    if (res_.paths.size() >= want_) break;
+    layer.clear();
+    const size_t width = std::min<size_t>(want_ - res_.paths.size(), size_t(1) << 20);
+    while (layer.size() < width && !open.empty()) {
+      std::pop_heap(open.begin(), open.end());
+      layer.push_back(open.back().id);
+      open.pop_back();
+    }
+    if (layer.empty()) {
+      res_.status = Status::exhausted;
+      return;
+    }
   }
-  res_.status = Status::exhausted;
+  res_.status = Status::k_reached;
 }
 
 void Search::run() {
@@ -1399,7 +1379,11 @@ QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
                        const QueryOptions& options, Workspace& workspace) {
   const Grid& grid = graph.grid();
   for (const auto& [c, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
-    const std::string where = "(" + std::to_string(c.x) + "," + std::to_string(c.y) + ")";
+    std::string where = "(";
+    where += std::to_string(c.x);
+    where += ',';
+    where += std::to_string(c.y);
+    where += ')';
     if (!grid.in_bounds(c))
       throw std::invalid_argument(std::string(what) + " " + where + " is outside the " +
                                   std::to_string(grid.width()) + "x" +
