@@ -65,11 +65,6 @@ constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
-// A path whose edge the heuristic has not settled yet waits for it this many edges of the
-// backward search (a dead end's edge, whose h is infinite, may wait for the whole map); past
-// that, its simplicity-aware bound is tried, and again each time it has waited 4x longer (as the
-// bound's own budget grows: neither search does much more than the other).
-constexpr uint64_t kAdvanceSteps = 4096;
 // Raises at the third budget (without a new path or dead region) before that budget grows.
 constexpr uint32_t kLadder = 4;
 // PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
@@ -868,7 +863,8 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   const Point pv = pp.at();
   if (e != kNone) {
     sc.set_cost(e, pp.g, kNone);
-    open.push(RadixHeap::key_of(pp.g + ws_.h.h(e)), e);
+    // A lower bound (e may not be settled yet: a waiting path's), never a tentative value.
+    open.push(RadixHeap::key_of(pp.g + best_h(e, v)), e);
   } else {
     // A first segment: the continuations start with the start's taut range at v.
     if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
@@ -1174,16 +1170,22 @@ void Search::best_first() {
       const EdgeId e = pp.in_edge;
       if (!ws_.h.settled(e) && pp.level != kExact) {
         const double need = RadixHeap::value_of(entry.key) - pp.g;
+        // A path whose edge the heuristic has not settled yet waits for it, at most
+        // bound_after_waiting edges of the backward search at a time (a dead end's edge, whose h
+        // is infinite, may wait for the whole map); past that, its simplicity-aware bound is
+        // tried, and again each time it has waited 4x longer (as the bound's own budget grows:
+        // neither search does much more than the other).
+        const uint64_t wait = opt_.bound_after_waiting;
         uint64_t spent = 0;
-        if (!advance(e, pp.vertex, need, &spent, kAdvanceSteps)) return;
+        if (!advance(e, pp.vertex, need, &spent, wait ? wait : ~uint64_t{0})) return;
         const double h = h_of(e, pp.vertex);
         if (h == kInf) continue;
         // Only a path that waits long is remembered.
         auto it = ws_.waited.find(top);
-        if (it == ws_.waited.end() && spent >= kAdvanceSteps / 64 && !ws_.h.settled(e))
+        if (wait && it == ws_.waited.end() && spent >= wait / 64 && !ws_.h.settled(e))
           it = ws_.waited.emplace(top, 0).first;
         if (it != ws_.waited.end() &&
-            (it->second += spent) >= kAdvanceSteps << (2 * std::min<uint32_t>(pp.level, 20)) &&
+            (it->second += spent) >= wait << (2 * std::min<uint32_t>(pp.level, 20)) &&
             !ws_.h.settled(e)) {
           it->second = 0;
           // Still a long way to go: the bound may show the path dead (a pocket the path has

@@ -97,12 +97,14 @@ std::string compare_prefix(const std::vector<Path>& got, const std::vector<Path>
 }
 
 QueryResult query(const TangentGraph& g, Cell s, Cell t, int k, SearchKind kind,
-                  size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 64) {
+                  size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 64,
+                  uint64_t bound_after_waiting = 4096) {
   QueryOptions o;
   o.k = k;
   o.search = kind;
   o.budget.max_partial_paths = max_partial_paths;
   o.simple_bound_after = simple_bound_after;
+  o.bound_after_waiting = bound_after_waiting;
   return find_paths(g, s, t, o);
 }
 
@@ -133,21 +135,23 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
                             " goal " + cell(g) + ", " + std::to_string(n) + " taut paths\n";
 
   const std::set<int> best_ks = {1, 2, n / 2, n - 1, n, n + 3}, paper_ks = {2, n / 2, n + 3};
-  // best with the simplicity-aware bound from the first expansion on and as by default.
+  // best with the simplicity-aware bound from the first expansion on, also for every path that
+  // waits for its edge's h, and as by default.
   struct Run {
     SearchKind kind;
-    uint64_t after;
+    uint64_t after, waiting;
   };
-  for (const Run run :
-       {Run{SearchKind::best, 0}, Run{SearchKind::best, 64}, Run{SearchKind::paper, 64}})
+  for (const Run run : {Run{SearchKind::best, 0, 4096}, Run{SearchKind::best, 0, 1},
+                        Run{SearchKind::best, 64, 4096}, Run{SearchKind::paper, 64, 4096}})
     for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
       const SearchKind kind = run.kind;
-      const QueryResult r = query(graph, s, g, k, kind, 20'000'000, run.after);
+      const QueryResult r = query(graph, s, g, k, kind, 20'000'000, run.after, run.waiting);
       tally.bounds += r.stats.simple_bounds;
       const std::string what = where + "search " + std::string(to_string(kind)) +
                                " K=" + std::to_string(k) + " bound after " +
-                               std::to_string(run.after) + " status " +
+                               std::to_string(run.after) + " waiting " +
+                               std::to_string(run.waiting) + " status " +
                                std::string(to_string(r.status)) + "\n";
       const VerifyReport v = verify_answer(grid, s, g, r.paths);
       EXPECT_TRUE(v.ok()) << what << report(v) << "answer:\n" << show(r.paths);

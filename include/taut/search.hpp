@@ -76,6 +76,11 @@ struct QueryOptions {
   /// this many expansions without a new path (from the first one when the start sees the goal);
   /// 0 tries it on every one. A tuning knob: the answer is the same for every value.
   uint64_t simple_bound_after = 64;
+  /// best: a partial path whose edge the heuristic has not settled waits at most this many
+  /// edges of the heuristic's search before its simplicity-aware bound is tried (4x more at each
+  /// later try); 0: it waits until the edge is settled. A tuning knob: the answer is the same
+  /// for every value.
+  uint64_t bound_after_waiting = 4096;
   Constraints constraints;
   /// Paths that differ only around obstacles (8-connected groups of blocked cells not joined to
   /// the border) of fewer cells than this count as one class: of each such group of classes only
