@@ -534,7 +534,9 @@ class Search {
   // h_of of best-first (the simplicity-aware bound is best-first's only).
   [[gnu::always_inline]] inline double best_h(EdgeId e, NodeId w) const;
   double straight_h(NodeId w) const { return map_length(g_.node(w).point(), t_); }
-  double from_start(NodeId w) const { return map_length(s_, g_.node(w).point()); }
+  [[gnu::always_inline]] double from_start(NodeId w) const {
+    return map_length(s_, g_.node(w).point());
+  }
   // Runs the backward search until e (into w) is settled, or its lower bound passes `need`, or
   // it has taken `cap` edges (always one step at least), adding the edges it took to *steps;
   // false when the budget stopped it.
@@ -1180,8 +1182,8 @@ void Search::best_first() {
         if (!advance(e, pp.vertex, need, &spent, wait ? wait : ~uint64_t{0})) return;
         const double h = h_of(e, pp.vertex);
         if (h == kInf) continue;
-        // Only a path that waits long is remembered.
-        auto it = ws_.waited.find(top);
+        // Only a path that waits long is remembered (most wait a few edges, and none is).
+        auto it = ws_.waited.empty() ? ws_.waited.end() : ws_.waited.find(top);
         if (wait && it == ws_.waited.end() && spent >= wait / 64 && !ws_.h.settled(e))
           it = ws_.waited.emplace(top, 0).first;
         if (it != ws_.waited.end() &&
