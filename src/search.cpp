@@ -400,7 +400,8 @@ struct Workspace::Impl {
   // Dead regions: when a bound's A* runs out, the edges it took (sorted), the edges it could not
   // take because they touch the path (walls), and the edges it took whose finish at the goal
   // touches the path. Another path whose last edge lies in the region and which touches every
-  // wall and finish too is dead without a search (Search::in_dead_region). The last few kept.
+  // wall and finish too is dead without a search (checked first in Search::simple_bound). The
+  // last eight are kept.
   struct DeadRegion {
     std::vector<uint32_t> edges, walls, finishes;
   };
