@@ -343,6 +343,15 @@ TEST(Server, ConstraintsReachTheSearch) {
                           std::to_string(bx) + "," + std::to_string(by);
   const Json avoided = get_json(c, "/api/paths?start=59,72&goal=109,214&k=3&avoid=" + box, 200);
   ASSERT_FALSE(avoided["paths"].empty());
+
+  // Every obstacle small: one group, its shortest path the shortest path; the answer's "class".
+  const Json merged =
+      get_json(c, "/api/paths?start=59,72&goal=109,214&k=1&min_obstacle=1000000000", 200);
+  ASSERT_EQ(merged["paths"].size(), 1u);
+  EXPECT_EQ(merged["paths"][0]["waypoints"], all["paths"][0]["waypoints"]);
+  EXPECT_EQ(merged["paths"][0]["class"], all["paths"][0]["class"]);
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&min_obstacle=-1").find("min_obstacle"),
+            std::string::npos);
   EXPECT_GT(avoided["paths"][0]["length"].get<double>(), best);
 
   QueryOptions turn;

@@ -461,6 +461,8 @@
     if (turn !== '') p.set('max_turn', turn);
     const ratio = $('max-ratio').value.trim();
     if (ratio !== '') p.set('max_length_ratio', ratio);
+    const small = $('min-obstacle').value.trim();
+    if (small !== '' && small !== '0') p.set('min_obstacle', small);
     return p.toString();
   }
 
@@ -667,6 +669,7 @@
   $('search').addEventListener('change', runQuery);
   $('max-turn').addEventListener('change', runQuery);
   $('max-ratio').addEventListener('change', runQuery);
+  $('min-obstacle').addEventListener('change', runQuery);
   $('show-graph').addEventListener('change', toggleGraph);
   $('cancel').addEventListener('click', cancelQuery);
   window.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') cancelQuery(); });

@@ -137,14 +137,15 @@ struct PathsRequest {
 
 PathsRequest parse_paths_request(const Params& params, const Grid& grid, const ServeLimits& lim) {
   static const std::vector<std::string_view> known = {
-      "start", "goal", "k", "search", "max_turn", "max_length_ratio", "avoid", "time_limit"};
+      "start",        "goal",  "k",         "search", "max_turn", "max_length_ratio",
+      "min_obstacle", "avoid", "time_limit"};
   std::map<std::string_view, std::string_view> one;
   std::vector<std::string_view> avoid;
   for (const auto& [key, value] : params) {
     if (std::find(known.begin(), known.end(), key) == known.end())
       throw BadRequest("unknown parameter '" + key +
-                       "' (expected start, goal, k, search, max_turn, max_length_ratio, avoid, "
-                       "time_limit)");
+                       "' (expected start, goal, k, search, max_turn, max_length_ratio, "
+                       "min_obstacle, avoid, time_limit)");
     if (key == "avoid") {
       avoid.push_back(value);
     } else if (!one.emplace(key, value).second) {
@@ -186,6 +187,8 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
     if (q.constraints.max_length_ratio != 0 && q.constraints.max_length_ratio < 1)
       throw BadRequest("max_length_ratio must be 0 (off) or at least 1");
   }
+  if (const auto* m = get("min_obstacle"))
+    q.min_obstacle_cells = size_t(parse_integer(*m, 0, int64_t{1} << 40, "min_obstacle"));
   if (avoid.size() > lim.max_avoid)
     throw BadRequest("at most " + std::to_string(lim.max_avoid) + " avoid rectangles, found " +
                      std::to_string(avoid.size()));
