@@ -85,4 +85,21 @@ def enters(path, box, samples=400):
 
 assert enters(free[0], keep_out)
 assert not any(enters(p, keep_out) for p in result)
+
+# %% [markdown]
+# ## Small obstacles, and following a class
+# `min_obstacle` (m² with `frame="world"`) counts classes that differ only around smaller
+# obstacles as one, the shortest kept: on a raw SLAM map it removes the near-duplicates that
+# sensor specks make. Every path has a `signature` naming its class; a robot that moved along
+# its path finds its class again under the same name in the next answer.
+
+# %%
+merged = graph.find_paths(start, goal, k=5, frame="world", min_obstacle=0.05)
+print([round(p.length_world, 3) for p in merged])
+assert len({p.signature for p in merged}) == len(merged)
+follow = result[0]
+step = tuple(follow.waypoints_world[0] + 0.25 * (follow.waypoints_world[1] - follow.waypoints_world[0]))
+again = graph.find_paths(step, goal, k=5, frame="world", avoid=[keep_out])
+print("signature", repr(follow.signature))
+assert any(p.signature == follow.signature for p in again)
 print("ok")
