@@ -1,8 +1,12 @@
 // reference.cpp: the slow references used by the tests.
 #include "reference.hpp"
 
+#include <cmath>
+#include <queue>
+
 #include <algorithm>
 #include <numeric>
+#include <queue>
 #include <random>
 
 namespace taut::test {
@@ -112,6 +116,52 @@ Grid grid_from_rows(const std::vector<std::string>& rows) {
       if (c == '@' || c == 'O' || c == 'T' || c == 'W' || c == '#') g.set_blocked(x, y, true);
     }
   return g;
+}
+
+VisibilityGraph::VisibilityGraph(const Grid& grid) : los_(grid) {
+  for (int vy = 0; vy <= grid.height(); ++vy)
+    for (int vx = 0; vx <= grid.width(); ++vx)
+      if (grid.is_convex_corner(vx, vy)) pts_.push_back(vertex_point(vx, vy));
+  adj_.resize(pts_.size());
+  for (uint32_t a = 0; a < pts_.size(); ++a)
+    for (uint32_t b = a + 1; b < pts_.size(); ++b)
+      if (los_.legal(pts_[a], pts_[b])) {
+        adj_[a].push_back(b);
+        adj_[b].push_back(a);
+      }
+}
+
+double VisibilityGraph::shortest(Cell start, Cell goal) const {
+  const Point s = centre_point(start), g = centre_point(goal);
+  if (los_.legal(s, g)) return map_length(s, g);
+  const size_t n = pts_.size();
+  std::vector<double> to_goal(n, -1);
+  for (size_t i = 0; i < n; ++i)
+    if (los_.legal(pts_[i], g)) to_goal[i] = map_length(pts_[i], g);
+  std::vector<double> dist(n, INFINITY);
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (uint32_t i = 0; i < n; ++i)
+    if (los_.legal(s, pts_[i])) {
+      dist[i] = map_length(s, pts_[i]);
+      open.push({dist[i], i});
+    }
+  double best = INFINITY;
+  while (!open.empty()) {
+    const auto [d, u] = open.top();
+    open.pop();
+    if (d > dist[u]) continue;
+    if (d >= best) break;
+    if (to_goal[u] >= 0) best = std::min(best, d + to_goal[u]);
+    for (uint32_t v : adj_[u]) {
+      const double nd = d + map_length(pts_[u], pts_[v]);
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        open.push({nd, v});
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace taut::test

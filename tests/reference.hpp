@@ -27,4 +27,18 @@ Grid random_grid(int width, int height, double density, unsigned seed);
 /// A grid from rows of '.' and '@' (or any MovingAI characters).
 Grid grid_from_rows(const std::vector<std::string>& rows);
 
+/// The optimal any-angle length from cell centre to cell centre: plain Dijkstra on the visibility
+/// graph of all convex corners (every pair joined by a legal segment, no tangency or tautness),
+/// plus start and goal. Quadratic in the corners: for maps of a few thousand corners.
+class VisibilityGraph {
+ public:
+  explicit VisibilityGraph(const Grid& grid);
+  double shortest(Cell start, Cell goal) const;
+
+ private:
+  LineOfSight los_;
+  std::vector<Point> pts_;
+  std::vector<std::vector<uint32_t>> adj_;
+};
+
 }  // namespace taut::test

@@ -99,6 +99,10 @@ TEST(Search, BestIsSortedAndKOneIsOptimal) {
   ASSERT_EQ(one.paths.size(), 1u);
   EXPECT_EQ(one.paths[0].points, r.paths[0].points);
   EXPECT_EQ(one.status, Status::k_reached);
+  // Optimal: the any-angle shortest path of an independent Dijkstra over every legal segment
+  // between convex corners.
+  EXPECT_NEAR(one.paths[0].length, test::VisibilityGraph(grid).shortest({59, 72}, {109, 214}),
+              1e-9);
 }
 
 // A robot follows a path: its start moves along the path's first segment, cell by cell, and it
