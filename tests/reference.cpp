@@ -1,10 +1,8 @@
 // reference.cpp: the slow references used by the tests.
 #include "reference.hpp"
 
-#include <cmath>
-#include <queue>
-
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <queue>
 #include <random>
