@@ -556,7 +556,10 @@ TEST(Server, ASlowRequestDoesNotBlockOthersAndStopCancelsIt) {
     slow_status = res ? res->status : -1;
     slow_done = true;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the slow search start
+  // Wait until the slow search runs (a worker holds it), so the fast ones truly overlap it.
+  for (int i = 0; i < 20000 && run->server().stats().running == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(run->server().stats().running, 1u) << "the slow search never started";
   std::vector<std::thread> fast;
   std::atomic<int> fast_ok{0};
   for (int t = 0; t < 3; ++t)
@@ -741,7 +744,9 @@ TEST(Server, SlowQueriesDoNotDelayACheapQuery) {
     slow.push_back(std::make_unique<Raw>(run.port()));
     ASSERT_TRUE(slow.back()->send(get_request(kSlowQuery)));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  // Until the long searches hold their workers (the rest are queued or cut).
+  for (int i = 0; i < 20000 && run.server().stats().running < 5; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::vector<double> times;
   int ok = 0;
   for (int i = 0; i < 20; ++i) {

@@ -99,7 +99,9 @@ async function rosChecks(context, args, problems) {
 
     // A small window: the panel goes above the map, the whole width, and the map keeps room.
     await page.setViewportSize({ width: 480, height: 760 });
-    await page.waitForTimeout(150);
+    // Until the layout has followed the new width (the panel then spans it).
+    await page.waitForFunction(() => document.getElementById('panel').getBoundingClientRect().width >= 470,
+                               null, { timeout: 5000 }).catch(() => {});
     const box = await page.evaluate(() => {
       const p = document.getElementById('panel').getBoundingClientRect();
       const c = document.getElementById('map').getBoundingClientRect();
@@ -189,7 +191,8 @@ async function main() {
     const mx = (w[0][0] + w[1][0]) / 2, my = (w[0][1] + w[1][1]) / 2;
     const m = await page.evaluate(([x, y]) => window.tautViewer.cellToClient(x - 0.5, y - 0.5), [mx, my]);
     await page.mouse.move(m.x, m.y);
-    await page.waitForTimeout(100);
+    await page.waitForFunction(() => window.tautViewer.state.hover === 0, null, { timeout: 5000 })
+      .catch(() => {});
     const hovered = await page.evaluate(() => window.tautViewer.state.hover);
     const rowClass = await page.getAttribute('#paths li[data-rank="0"]', 'class');
     check(hovered === 0 && /hover/.test(rowClass), `hovering the shortest path highlights row 0 (hover ${hovered})`);
