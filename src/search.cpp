@@ -359,7 +359,7 @@ struct Workspace::Impl {
   // A box's candidates are the AND of four lookups, a superset of the segments whose boxes it
   // meets.
   struct SegmentBins {
-    int64_t x0 = 0, y0 = 0;
+    int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the path's box
     int shift_x = 0, shift_y = 0;
     std::array<uint64_t, 64> lo_x{}, hi_x{}, lo_y{}, hi_y{};
     static int shift_for(int64_t span) {
@@ -370,7 +370,7 @@ struct Workspace::Impl {
     // Box x0..x1, y0..y1 of the path (every segment inside it).
     void build(const std::vector<Segment>& segs, int64_t bx0, int64_t by0, int64_t bx1,
                int64_t by1) {
-      x0 = bx0, y0 = by0;
+      x0 = bx0, y0 = by0, x1 = bx1, y1 = by1;
       shift_x = shift_for(bx1 - bx0), shift_y = shift_for(by1 - by0);
       lo_x.fill(0), hi_x.fill(0), lo_y.fill(0), hi_y.fill(0);
       for (size_t i = 0; i < segs.size(); ++i) {
@@ -384,10 +384,9 @@ struct Workspace::Impl {
     size_t bin_x(int64_t x) const { return size_t((x - x0) >> shift_x); }
     size_t bin_y(int64_t y) const { return size_t((y - y0) >> shift_y); }
     // The box must meet the path's box (so its clamped ends bin inside it).
-    uint64_t candidates(int64_t qx0, int64_t qy0, int64_t qx1, int64_t qy1, int64_t bx1,
-                        int64_t by1) const {
-      return lo_x[bin_x(std::min(qx1, bx1))] & hi_x[bin_x(std::max(qx0, x0))] &
-             lo_y[bin_y(std::min(qy1, by1))] & hi_y[bin_y(std::max(qy0, y0))];
+    uint64_t candidates(int64_t qx0, int64_t qy0, int64_t qx1, int64_t qy1) const {
+      return lo_x[bin_x(std::min(qx1, x1))] & hi_x[bin_x(std::max(qx0, x0))] &
+             lo_y[bin_y(std::min(qy1, y1))] & hi_y[bin_y(std::max(qy0, y0))];
     }
   };
   SegmentBins bound_bins;
@@ -481,6 +480,13 @@ class Search {
   // taken above `floor` (a raised lower bound).
   double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
   void remember_dead_region();
+  // The budget of a bound tried at `level` (4x more a level), and a path's level after it.
+  static uint64_t bound_budget(uint32_t level) {
+    return kBoundBudget << (2 * std::min<uint32_t>(level, 20));
+  }
+  static uint32_t level_after(bool exact, uint32_t level) {
+    return exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
+  }
   // Has the budget run out (Budget)? The clock is read and the memory counted every 32 calls
   // (a few hundred partial paths, tens of kilobytes, can come between two counts).
   bool stop_now() {
@@ -539,10 +545,9 @@ class Search {
     return map_length(s_, g_.node(w).point());
   }
   // Runs the backward search until e (into w) is settled, or its lower bound passes `need`, or
-  // it has taken `cap` edges (always one step at least), adding the edges it took to *steps;
+  // it has taken `cap` edges (always one step at least), adding the edges it took to `steps`;
   // false when the budget stopped it.
-  bool advance(EdgeId e, NodeId w, double need, uint64_t* steps = nullptr,
-               uint64_t cap = ~uint64_t{0});
+  bool advance(EdgeId e, NodeId w, double need, uint64_t cap, uint64_t& steps);
   bool backward_step();
   // Every edge not settled has key h + |start w| at least this.
   double frontier() const { return RadixHeap::value_of(ws_.backward.last()); }
@@ -679,13 +684,13 @@ bool Search::backward_step() {
   return false;
 }
 
-bool Search::advance(EdgeId e, NodeId w, double need, uint64_t* steps, uint64_t cap) {
+bool Search::advance(EdgeId e, NodeId w, double need, uint64_t cap, uint64_t& steps) {
   const double limit = need + from_start(w);
   uint64_t n = 0;
   do {
     if (!backward_step()) return !stopped_;
   } while (!ws_.h.settled(e) && frontier() <= limit && ++n < cap);
-  if (steps) *steps += n + 1;
+  steps += n + 1;
   return true;
 }
 
@@ -825,7 +830,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     const int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
     const int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
     if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) return false;
-    uint64_t m = bins.candidates(x0, y0, x1, y1, bx1, by1);
+    uint64_t m = bins.candidates(x0, y0, x1, y1);
     if (from_v) m &= ~(uint64_t{1} << (segs.size() - 1));
     for (; m; m &= m - 1) {
       const Workspace::Impl::Segment& q = segs[size_t(std::countr_zero(m))];
@@ -1015,9 +1020,7 @@ void Search::remember_dead_region() {
   ladder_ = 0;
   Workspace::Impl::DeadRegion& r = ws_.dead_regions[ws_.dead_region_next];
   ws_.dead_region_next = (ws_.dead_region_next + 1) % ws_.dead_regions.size();
-  ws_.dead_regions_used = std::max(ws_.dead_regions_used, ws_.dead_region_next == 0
-                                                              ? ws_.dead_regions.size()
-                                                              : ws_.dead_region_next);
+  ws_.dead_regions_used = std::min(ws_.dead_regions_used + 1, ws_.dead_regions.size());
   auto sorted = [](std::vector<uint32_t>& from, std::vector<uint32_t>& to) {
     std::sort(from.begin(), from.end());
     from.erase(std::unique(from.begin(), from.end()), from.end());
@@ -1180,7 +1183,7 @@ void Search::best_first() {
         // neither search does much more than the other).
         const uint64_t wait = opt_.bound_after_waiting;
         uint64_t spent = 0;
-        if (!advance(e, pp.vertex, need, &spent, wait ? wait : ~uint64_t{0})) return;
+        if (!advance(e, pp.vertex, need, wait ? wait : ~uint64_t{0}, spent)) return;
         const double h = h_of(e, pp.vertex);
         if (h == kInf) continue;
         // Only a path that waits long is remembered (most wait a few edges, and none is).
@@ -1196,11 +1199,11 @@ void Search::best_first() {
           set_box(top);
           bool exact = false;
           const uint32_t level = pp.level;
-          const double b = simple_bound(top, RadixHeap::value_of(entry.key),
-                                        kBoundBudget << (2 * std::min<uint32_t>(level, 20)), exact);
+          const double b =
+              simple_bound(top, RadixHeap::value_of(entry.key), bound_budget(level), exact);
           if (stopped_) return;
           if (b == kInf) continue;
-          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
+          ws_.arena[top].level = level_after(exact, level);
           open.push(RadixHeap::key_of(std::max(b, pp.g + h)), top);
           continue;
         }
@@ -1241,8 +1244,8 @@ void Search::best_first() {
         // once, comes only after all of them have paid every budget: after a few raises at the
         // third budget without a new path or region, the third budget is the fourth's.
         const uint32_t try_level = level + (level == 2 && ladder_ >= kLadder);
-        const double b = simple_bound(top, RadixHeap::value_of(entry.key),
-                                      kBoundBudget << (2 * std::min<uint32_t>(try_level, 20)), exact);
+        const double b =
+            simple_bound(top, RadixHeap::value_of(entry.key), bound_budget(try_level), exact);
         if (stopped_) return;
         if (b != kInf && !exact && level >= 2) ++ladder_;
         if (b == kInf) {
@@ -1270,7 +1273,7 @@ void Search::best_first() {
         }
         const uint64_t key = RadixHeap::key_of(b);
         if (key > entry.key) {
-          ws_.arena[top].level = exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
+          ws_.arena[top].level = level_after(exact, level);
           open.push(key, top);
           continue;
         }
