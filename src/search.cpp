@@ -331,6 +331,12 @@ class BoundScratch {
   StampedArray<Slot> a_;
 };
 
+// Per node, for one query: its distances from the start and to the goal.
+struct NodeDistances {
+  double from_start, to_goal;
+  uint32_t stamp;
+};
+
 struct Workspace::Impl {
   Arena arena;
   std::vector<HeapEntry> heap, secondary;  // heap: the start's segments, then paper's layers
@@ -395,6 +401,7 @@ struct Workspace::Impl {
   // a stamp per node (two a bound: one a side) and a queue each.
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
+  StampedArray<NodeDistances> node_dist;
   std::vector<NodeId> bound_back, bound_fwd;
   // Dead regions: when a bound's A* runs out, the edges it took (sorted), the edges it could not
   // take because they touch the path (walls), and the edges it took whose finish at the goal
@@ -540,9 +547,16 @@ class Search {
   [[gnu::always_inline]] inline double h_of(EdgeId e, NodeId w) const;
   // h_of of best-first (the simplicity-aware bound is best-first's only).
   [[gnu::always_inline]] inline double best_h(EdgeId e, NodeId w) const;
-  double straight_h(NodeId w) const { return map_length(g_.node(w).point(), t_); }
-  [[gnu::always_inline]] double from_start(NodeId w) const {
-    return map_length(s_, g_.node(w).point());
+  double straight_h(NodeId w) const { return dist(w).to_goal; }
+  [[gnu::always_inline]] double from_start(NodeId w) const { return dist(w).from_start; }
+  // |start w| and |w goal|, computed once a query.
+  [[gnu::always_inline]] const NodeDistances& dist(NodeId w) const {
+    NodeDistances& d = ws_.node_dist[w];
+    if (d.stamp != ws_.node_dist.stamp()) {
+      const Point p = g_.node(w).point();
+      d = {map_length(s_, p), map_length(p, t_), ws_.node_dist.stamp()};
+    }
+    return d;
   }
   // Runs the backward search until e (into w) is settled, or its lower bound passes `need`, or
   // it has taken `cap` edges (always one step at least), adding the edges it took to `steps`;
@@ -619,6 +633,7 @@ void Search::connect() {
   // The heuristic: exact over taut paths, so consistent. Its backward search starts here and
   // advances on demand; the length bound needs the optimum first, so with it the search runs to
   // the end.
+  ws_.node_dist.reset(g_.node_count());
   RadixHeap& pq = ws_.backward;
   pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
@@ -843,9 +858,12 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   auto blocked = [&](EdgeId y, NodeId from, Point a) {
     BoundScratch::Touch t = sc.touch(y);
     if (t == BoundScratch::untested) {
-      t = touches(a, g_.node(g_.target(y)).point(), from == v) ? BoundScratch::touches
-                                                               : BoundScratch::clear;
+      const NodeId to = g_.target(y);
+      t = touches(a, g_.node(to).point(), from == v) ? BoundScratch::touches
+                                                     : BoundScratch::clear;
       sc.set_touch(y, t);
+      // The test is symmetric but for the exception at v: the reverse edge has the same answer.
+      if (from != v && to != v) sc.set_touch(g_.reverse(y), t);
     }
     return t == BoundScratch::touches;
   };
@@ -1075,6 +1093,7 @@ size_t Search::memory_bytes() const {
          ws_.waited.size() * (sizeof(uint64_t) + 3 * sizeof(void*)) +
          (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
          (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) +
+         ws_.node_dist.bytes() +
          dead_region_bytes();
 }
 
