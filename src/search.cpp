@@ -67,6 +67,8 @@ constexpr uint32_t kLongContinuation = 4096;
 constexpr uint64_t kBoundBudget = 256;
 // Raises at the third budget (without a new path or dead region) before that budget grows.
 constexpr uint32_t kLadder = 4;
+// simple_bound passes each of at most this many vertices at most once.
+constexpr size_t kConflicts = 4;
 // PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
 constexpr uint32_t kMaxDepth = (1u << 24) - 1;
 
@@ -421,6 +423,26 @@ struct Workspace::Impl {
     double length;  // of the whole completed path
   };
   std::vector<uint32_t> witness_pool;
+  std::vector<NodeId> bound_vertices;  // repeated_vertex's
+  // Search::conflict_search's states: an edge and which of the conflict vertices the way to it
+  // passed; per edge the first of its states (a list through `next`, a few at most).
+  struct ConflictState {
+    EdgeId edge;
+    uint32_t mask;
+    double cost;
+    uint32_t pred;  // the state before, on the cheapest way found
+    uint32_t next;  // the edge's next state
+    bool expanded;
+  };
+  struct ConflictHead {
+    uint32_t stamp;
+    uint32_t first;
+  };
+  std::vector<ConflictState> conflict_states;
+  StampedArray<ConflictHead> conflict_heads;
+  // Per partial path whose continuation passed a vertex twice: the vertices its next bound
+  // passes once at most (its children's bounds start from them too).
+  std::unordered_map<uint32_t, std::vector<NodeId>> conflicts_of;
   std::unordered_map<uint32_t, Witness> witness_of;
   // Per partial path queued again for its edge's h: the backward search's edges since its last
   // bound (Search::advance).
@@ -486,6 +508,20 @@ class Search {
   // left (no simple completion exists), or, once it has taken `budget` edges, the first key
   // taken above `floor` (a raised lower bound).
   double simple_bound(uint32_t id, double floor, uint64_t budget, bool& exact);
+  // A vertex that the continuation at `at` in the witness pool (edges, then kGoal) passes twice;
+  // kNone if none.
+  NodeId repeated_vertex(size_t at);
+  // An exact bound `value` whose continuation is at `at` in the witness pool becomes the path's
+  // witness; or, when the continuation passes a vertex twice (and the search has gone on long
+  // without a new path), a raise, the vertex added to `conflicts` for the path's next bound.
+  double accept_witness(uint32_t id, double value, size_t at, std::vector<NodeId> conflicts,
+                        bool& exact);
+  // simple_bound's search again, over (edge, which of `conflicts` passed) so that each of those
+  // vertices is passed at most once; its continuation at the end of the witness pool when exact.
+  template <class Blocked, class Touches, class Separated>
+  double conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
+                         const std::vector<NodeId>& conflicts, Blocked& blocked,
+                         Touches& touches, Separated& separated);
   void remember_dead_region();
   // The budget of a bound tried at `level` (4x more a level), and a path's level after it.
   static uint64_t bound_budget(uint32_t level) {
@@ -972,9 +1008,27 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     }
     return true;
   };
+  // Has a side run out while they are apart? The search back starts once the A* has not
+  // finished within its first budget.
+  auto separated = [&](uint64_t pops) {
+    return apart && pops >= kBoundBudget && (!back_step() || (apart && !fwd_step()));
+  };
+  // A path whose earlier bound (or its parent's) found a continuation passing a vertex twice is
+  // searched with those vertices passed once at most.
+  auto& of = ws_.conflicts_of;
+  auto it = of.empty() ? of.end() : of.find(id);
+  if (it == of.end() && pp.parent != kNone && !of.empty()) it = of.find(pp.parent);
+  if (it != of.end()) {
+    const std::vector<NodeId> conflicts = it->second;
+    ++res_.stats.vertex_bounds;
+    bool ex = false;
+    const size_t at = ws_.witness_pool.size();  // where an exact search leaves its continuation
+    const double r = conflict_search(id, floor, budget, ex, conflicts, blocked, touches, separated);
+    if (stopped_ || r == kInf || !ex) return r;
+    return accept_witness(id, r, at, conflicts, exact);
+  }
   for (uint64_t pops = 0; !open.empty(); ++pops) {
-    // The search back starts once the A* has not finished within its first budget.
-    if (apart && pops >= kBoundBudget && (!back_step() || (apart && !fwd_step()))) return kInf;
+    if (separated(pops)) return kInf;
     if ((pops & 63) == 63 && stop_now()) return floor;
     const RadixHeap::Entry top = open.pop();
     // Every key left is at least this one. Stop early only with a raise in hand.
@@ -987,9 +1041,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       for (uint32_t x = goal_from; x != kNone && x != e; x = sc.pred(x)) pool.push_back(x);
       std::reverse(pool.begin() + ptrdiff_t(at), pool.end());
       pool.push_back(kGoal);
-      ws_.witness_of[id] = {uint32_t(at), goal_cost};
-      exact = true;
-      return goal_cost;
+      return accept_witness(id, goal_cost, at, {}, exact);
     }
     const EdgeId x = top.id;
     if (sc.expanded(x)) continue;  // taken already at this cost
@@ -1031,6 +1083,141 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   // that touches the path (an edge with h infinite has no continuation at all): kept for
   // other paths ending in the region (docs/search.md).
   if (e != kNone) remember_dead_region();
+  return kInf;
+}
+
+double Search::accept_witness(uint32_t id, double value, size_t at,
+                              std::vector<NodeId> conflicts, bool& exact) {
+  auto& pool = ws_.witness_pool;
+  if (conflicts.size() < kConflicts &&
+      (!conflicts.empty() ||
+       res_.stats.expansions - expansions_at_path_ >= opt_.vertex_bound_after)) {
+    const NodeId p = repeated_vertex(at);
+    if (p != kNone) {
+      // The continuation passes p twice: a lower bound only. The path is queued again at it
+      // and, taken again, searched with p passed once at most.
+      pool.resize(at);
+      conflicts.push_back(p);
+      ws_.conflicts_of[id] = std::move(conflicts);
+      exact = false;
+      return value;
+    }
+  }
+  ws_.witness_of[id] = {uint32_t(at), value};
+  exact = true;
+  return value;
+}
+
+NodeId Search::repeated_vertex(size_t at) {
+  auto& vs = ws_.bound_vertices;
+  vs.clear();
+  for (size_t i = at; ws_.witness_pool[i] != kGoal; ++i)
+    vs.push_back(g_.target(ws_.witness_pool[i]));
+  std::sort(vs.begin(), vs.end());
+  const auto it = std::adjacent_find(vs.begin(), vs.end());
+  return it == vs.end() ? kNone : *it;
+}
+
+template <class Blocked, class Touches, class Separated>
+double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
+                               const std::vector<NodeId>& conflicts, Blocked& blocked,
+                               Touches& touches, Separated& separated) {
+  exact = false;
+  RadixHeap& open = ws_.bound_open;
+  open.clear();
+  auto& states = ws_.conflict_states;
+  auto& heads = ws_.conflict_heads;
+  states.clear();
+  heads.reset(g_.edge_count() * 2);
+  const PartialPath& pp = ws_.arena[id];
+  const EdgeId e = pp.in_edge;
+  const NodeId v = pp.vertex;
+  const Point pv = pp.at();
+  auto state = [&](EdgeId y, uint32_t m) {
+    auto& h = heads[y];
+    if (h.stamp != heads.stamp()) h = {heads.stamp(), kNone};
+    for (uint32_t i = h.first; i != kNone; i = states[i].next)
+      if (states[i].mask == m) return i;
+    states.push_back({y, m, kInf, kNone, h.first, false});
+    return h.first = uint32_t(states.size() - 1);
+  };
+  auto bit = [&](NodeId n) {
+    for (size_t k = 0; k < conflicts.size(); ++k)
+      if (conflicts[k] == n) return uint32_t{1} << k;
+    return uint32_t{0};
+  };
+  double goal_cost = kInf;
+  uint32_t goal_from = kNone;
+  uint32_t seed = kNone;
+  if (e != kNone) {
+    seed = state(e, 0);
+    states[seed].cost = pp.g;
+    open.push(RadixHeap::key_of(pp.g + best_h(e, v)), seed);
+  } else {
+    if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
+      goal_cost = pp.g + map_length(pv, t_);
+      open.push(RadixHeap::key_of(goal_cost), kGoal);
+    }
+    const auto [first, end] = g_.taut_range(s_, v);
+    for (EdgeId y = first; y < end; ++y) {
+      const double hy = best_h(y, g_.target(y));
+      if (hy == kInf || blocked(y, v, pv)) continue;
+      const uint32_t sy = state(y, bit(g_.target(y)));
+      states[sy].cost = pp.g + g_.length(y);
+      open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), sy);
+    }
+  }
+  for (uint64_t pops = 0; !open.empty(); ++pops) {
+    if (separated(pops)) return kInf;
+    if ((pops & 63) == 63 && stop_now()) return floor;
+    const RadixHeap::Entry top = open.pop();
+    const double f = RadixHeap::value_of(top.key);
+    if (pops >= budget && f > floor) return f;
+    if (top.id == kGoal) {
+      auto& pool = ws_.witness_pool;
+      const size_t at = pool.size();
+      for (uint32_t x = goal_from; x != kNone && x != seed; x = states[x].pred)
+        pool.push_back(states[x].edge);
+      std::reverse(pool.begin() + ptrdiff_t(at), pool.end());
+      pool.push_back(kGoal);
+      exact = true;
+      return goal_cost;
+    }
+    const uint32_t sx = top.id;
+    if (states[sx].expanded) continue;
+    states[sx].expanded = true;
+    const EdgeId x = states[sx].edge;
+    const uint32_t m = states[sx].mask;
+    const double cost_x = states[sx].cost;
+    ++res_.stats.simple_bound_steps;
+    const NodeId b = g_.target(x);
+    const Point pb = g_.node(b).point();
+    const bool first = b == v;
+    if (ws_.sees_goal[b] &&
+        taut_turn(g_.node(g_.target(g_.reverse(x))).point(), pb, t_, g_.node(b).quadrant) &&
+        !touches(pb, t_, first)) {
+      const double cost = cost_x + map_length(pb, t_);
+      if (cost < goal_cost) {
+        goal_cost = cost;
+        goal_from = sx;
+        open.push(RadixHeap::key_of(cost), kGoal);
+      }
+    }
+    for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
+      const NodeId w = g_.target(y);
+      const uint32_t bw = bit(w);
+      if (m & bw) continue;
+      const double cost = cost_x + g_.length(y);
+      const double hy = best_h(y, w);
+      if (hy == kInf || blocked(y, b, pb)) continue;
+      const uint32_t sy = state(y, m | bw);
+      if (cost >= states[sy].cost) continue;
+      states[sy].cost = cost;
+      states[sy].pred = sx;
+      states[sy].expanded = false;
+      open.push(RadixHeap::key_of(cost + hy), sy);
+    }
+  }
   return kInf;
 }
 
@@ -1094,6 +1281,9 @@ size_t Search::memory_bytes() const {
          (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
          (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) +
          ws_.node_dist.bytes() +
+         ws_.conflict_states.size() * sizeof(Workspace::Impl::ConflictState) +
+         ws_.conflict_heads.bytes() +
+         ws_.conflicts_of.size() * (kConflicts * sizeof(NodeId) + 6 * sizeof(void*)) +
          dead_region_bytes();
 }
 
@@ -1365,6 +1555,7 @@ void Search::run() {
   ws_.jumps.clear();
   ws_.witness_pool.clear();
   ws_.witness_of.clear();
+  ws_.conflicts_of.clear();
   ws_.waited.clear();
   ws_.dead_regions_used = ws_.dead_region_next = 0;
   ws_.heap.clear();

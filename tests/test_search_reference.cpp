@@ -98,13 +98,14 @@ std::string compare_prefix(const std::vector<Path>& got, const std::vector<Path>
 
 QueryResult query(const TangentGraph& g, Cell s, Cell t, int k, SearchKind kind,
                   size_t max_partial_paths = 20'000'000, uint64_t simple_bound_after = 64,
-                  uint64_t bound_after_waiting = 4096) {
+                  uint64_t bound_after_waiting = 4096, uint64_t vertex_bound_after = 64) {
   QueryOptions o;
   o.k = k;
   o.search = kind;
   o.budget.max_partial_paths = max_partial_paths;
   o.simple_bound_after = simple_bound_after;
   o.bound_after_waiting = bound_after_waiting;
+  o.vertex_bound_after = vertex_bound_after;
   return find_paths(g, s, t, o);
 }
 
@@ -119,6 +120,7 @@ constexpr size_t kBundledCap = 300'000;
 struct Tally {
   size_t cases = 0, skipped = 0, paths = 0;
   size_t bounds = 0;  // simplicity-aware bounds the best-first searches computed
+  size_t vertex_bounds = 0;  // of those, searched passing some vertices once at most
 };
 
 void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell s, Cell g,
@@ -135,23 +137,28 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
                             " goal " + cell(g) + ", " + std::to_string(n) + " taut paths\n";
 
   const std::set<int> best_ks = {1, 2, n / 2, n - 1, n, n + 3}, paper_ks = {2, n / 2, n + 3};
-  // best with the simplicity-aware bound from the first expansion on, also for every path that
-  // waits for its edge's h, and as by default.
+  // best with the simplicity-aware bound from the first expansion on (passing vertices once
+  // at most from then on too), also for every path that waits for its edge's h, and as by
+  // default.
   struct Run {
     SearchKind kind;
-    uint64_t after, waiting;
+    uint64_t after, waiting, vertex;
   };
-  for (const Run run : {Run{SearchKind::best, 0, 4096}, Run{SearchKind::best, 0, 1},
-                        Run{SearchKind::best, 64, 4096}, Run{SearchKind::paper, 64, 4096}})
+  for (const Run run :
+       {Run{SearchKind::best, 0, 4096, 0}, Run{SearchKind::best, 0, 1, 64},
+        Run{SearchKind::best, 64, 4096, 64}, Run{SearchKind::paper, 64, 4096, 64}})
     for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
       const SearchKind kind = run.kind;
-      const QueryResult r = query(graph, s, g, k, kind, 20'000'000, run.after, run.waiting);
+      const QueryResult r =
+          query(graph, s, g, k, kind, 20'000'000, run.after, run.waiting, run.vertex);
       tally.bounds += r.stats.simple_bounds;
+      tally.vertex_bounds += r.stats.vertex_bounds;
       const std::string what = where + "search " + std::string(to_string(kind)) +
                                " K=" + std::to_string(k) + " bound after " +
                                std::to_string(run.after) + " waiting " +
-                               std::to_string(run.waiting) + " status " +
+                               std::to_string(run.waiting) + " vertex " +
+                               std::to_string(run.vertex) + " status " +
                                std::string(to_string(r.status)) + "\n";
       const VerifyReport v = verify_answer(grid, s, g, r.paths);
       EXPECT_TRUE(v.ok()) << what << report(v) << "answer:\n" << show(r.paths);
@@ -247,6 +254,7 @@ TEST(SearchReference, RandomMapsMatchTheEnumeration) {
   EXPECT_GT(tally.cases, 150u);
   EXPECT_LT(tally.skipped, tally.cases);
   EXPECT_GT(tally.paths, 5000u);
+  EXPECT_GT(tally.vertex_bounds, 0u);
 }
 
 // Start and goal next to each other (8-neighbours): every class but the straight one loops back,
@@ -283,6 +291,7 @@ TEST(SearchReference, NeighbouringPairsMatchTheEnumeration) {
   EXPECT_GT(tally.cases, 120u);
   EXPECT_LT(tally.skipped, tally.cases);
   EXPECT_GT(tally.bounds, 100u);  // the bound was exercised, not only the plain heuristic
+  EXPECT_GT(tally.vertex_bounds, 0u);  // and its search with vertices passed once at most
 }
 
 // Queries that made the plain heuristic explode (millions of partial paths, no answer within
@@ -300,6 +309,9 @@ TEST(SearchReference, LoopBacksDoNotExplode) {
       {"Berlin_1_256", {209, 94}, {206, 94}, 10, Status::exhausted, 3},
       {"lak303d", {10, 113}, {11, 112}, 10, Status::k_reached, 10},
       {"lak303d", {10, 108}, {27, 107}, 10, Status::k_reached, 10},
+      // Most of its continuations that avoid the path pass a vertex twice (round a small
+      // obstacle and back through the same gap): searched again with it passed once.
+      {"lak303d", {10, 121}, {16, 121}, 100, Status::k_reached, 100},
   };
   for (const Case& c : cases) {
     const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + c.map + ".map");

@@ -81,6 +81,11 @@ struct QueryOptions {
   /// later try); 0: it waits until the edge is settled. A tuning knob: the answer is the same
   /// for every value.
   uint64_t bound_after_waiting = 4096;
+  /// best: when a bound's continuation passes a vertex twice (so is not simple), the path's
+  /// next bound passes that vertex once at most (docs/search.md), once the search has made
+  /// this many expansions without a new path; before, such a continuation is followed as it is.
+  /// A tuning knob: the answer is the same for every value.
+  uint64_t vertex_bound_after = 64;
   Constraints constraints;
   /// Paths that differ only around obstacles (8-connected groups of blocked cells not joined to
   /// the border) of fewer cells than this count as one class: of each such group of classes only
@@ -99,6 +104,8 @@ struct QueryStats {
   size_t memory_bytes = 0;          ///< what Budget::max_memory_mb counts, at the end
   uint64_t simple_bounds = 0;       ///< simplicity-aware bounds computed (docs/search.md)
   uint64_t simple_bound_steps = 0;  ///< edges those bounds' searches took, all together
+  uint64_t vertex_bounds = 0;       ///< of those bounds, searched passing some vertices once at
+                                    ///< most (their earlier continuation passed one twice)
   size_t start_neighbours = 0;
   size_t goal_neighbours = 0;
 };
