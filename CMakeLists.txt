@@ -63,6 +63,7 @@ add_library(taut
   src/verify.cpp
   src/inflate.cpp
   src/world_frame.cpp
+  src/large_vector.cpp
   src/io/input_file.cpp
   src/io/movingai.cpp
   src/io/image.cpp
@@ -80,6 +81,14 @@ target_compile_features(taut PUBLIC cxx_std_20)
 target_link_libraries(taut PUBLIC Threads::Threads)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(taut PUBLIC nlohmann_json::nlohmann_json)  # io/json.hpp
+
+# The graph file's checksum: xxHash (Debian libxxhash-dev), header only (XXH_INLINE_ALL), so
+# nothing is linked and the exported package needs nothing.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(xxhash.h TAUT_HAVE_XXHASH_H)
+if(NOT TAUT_HAVE_XXHASH_H)
+  message(FATAL_ERROR "xxhash.h not found: install libxxhash-dev (scripts/setup.sh)")
+endif()
 
 # ROS map_server maps: YAML metadata and PNG images (Debian libyaml-cpp-dev, libspng-dev).
 # Imported targets only, so that the exported package names no path of this machine.

@@ -9,7 +9,8 @@
 namespace {
 
 const char* kMaps[] = {"Berlin_1_256", "Boston_2_256", "Milan_2_256",  "Moscow_2_256",
-                       "Sydney_1_256", "Denver_2_512", "London_2_512", "Paris_0_512"};
+                       "Sydney_1_256", "Denver_2_512", "London_2_512", "Paris_0_512",
+                       "Berlin_0_1024", "London_2_1024"};
 
 void BM_Build(benchmark::State& state, std::string name, unsigned threads) {
   const taut::Grid grid =
@@ -27,6 +28,9 @@ int register_all() {
   for (const char* m : kMaps) {
     benchmark::RegisterBenchmark((std::string("build/") + m + "/threads:1").c_str(), BM_Build, m,
                                  1u)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("build/") + m + "/threads:2").c_str(), BM_Build, m,
+                                 2u)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("build/") + m + "/threads:all").c_str(), BM_Build, m,
                                  0u)

@@ -56,8 +56,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     put(bytes, 12, uint32_t(grid.width()), 4);
     put(bytes, 16, uint32_t(grid.height()), 4);
     put(bytes, 24, grid.hash(), 8);
-    put(bytes, bytes.size() - 8, io::fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8)),
-        8);
+    put(bytes, bytes.size() - 8,
+        io::graph_checksum(std::string_view(bytes).substr(0, bytes.size() - 8)), 8);
     try_load(bytes, grid);
   }
   return 0;

@@ -4,6 +4,7 @@ set -euo pipefail
 PKGS=(cmake ninja-build g++ clang libgtest-dev libgmock-dev googletest libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspng-dev
       pybind11-dev python3-dev python3-pytest python3-numpy libcpp-httplib-dev zlib1g-dev pkg-config
+      libxxhash-dev
       python3-venv python3-pip python3-setuptools python3-wheel)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"

@@ -162,9 +162,25 @@ TangentGraph TangentGraph::from_adjacency(const Grid& grid, std::vector<Node> no
 TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
                                       std::vector<EdgeId> offsets, std::vector<NodeId> targets,
                                       std::vector<EdgeId> succ) {
-  const size_t n = nodes.size();
-  if (offsets.size() != n + 1 || offsets.front() != 0 || offsets.back() != targets.size() ||
-      succ.size() != 2 * targets.size())
+  return assemble_saved(grid, std::move(nodes), LargeVector<EdgeId>(offsets.begin(), offsets.end()),
+                        LargeVector<NodeId>(targets.begin(), targets.end()),
+                        LargeVector<EdgeId>(succ.begin(), succ.end()), {}, false);
+}
+
+TangentGraph TangentGraph::from_saved(const Grid& grid, std::vector<Node> nodes,
+                                      LargeVector<EdgeId> offsets, LargeVector<NodeId> targets,
+                                      LargeVector<EdgeId> succ, LargeVector<EdgeId> reverse) {
+  return assemble_saved(grid, std::move(nodes), std::move(offsets), std::move(targets),
+                        std::move(succ), std::move(reverse), true);
+}
+
+TangentGraph TangentGraph::assemble_saved(const Grid& grid, std::vector<Node> nodes,
+                                          LargeVector<EdgeId> offsets, LargeVector<NodeId> targets,
+                                          LargeVector<EdgeId> succ, LargeVector<EdgeId> reverse,
+                                          bool with_reverse) {
+  const size_t n = nodes.size(), m = targets.size();
+  if (offsets.size() != n + 1 || offsets.front() != 0 || offsets.back() != m ||
+      succ.size() != 2 * m || (with_reverse && reverse.size() != m))
     throw std::invalid_argument("graph arrays have inconsistent sizes");
   for (size_t u = 0; u < n; ++u) {
     const Node& nu = nodes[u];
@@ -177,7 +193,17 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
     if (offsets[u] > offsets[u + 1])
       throw std::invalid_argument("graph offsets decrease at node " + std::to_string(u));
   }
-  for (size_t u = 0; u < n; ++u)
+  LargeVector<double> lengths(m);
+  // First every index and range (so that every later read is inside its array), the angular
+  // order against the previous edge of the list, and each edge's squared length.
+  const auto missing = [] {
+    return std::invalid_argument(
+        "graph has an edge without its reverse (or a list not in angular order)");
+  };
+  for (size_t u = 0; u < n; ++u) {
+    const Point pu = nodes[u].point();
+    const AngleLess order{-nodes[u].quadrant.dir()};
+    Point previous{0, 0};
     for (EdgeId e = offsets[u]; e < offsets[u + 1]; ++e) {
       const NodeId v = targets[e];
       if (v >= n || v == u)
@@ -186,7 +212,29 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
       if (b > en || b < offsets[v] || en > offsets[v + 1])
         throw std::invalid_argument("graph successor range of edge " + std::to_string(e) +
                                     " is out of range");
+      const Point d = nodes[v].point() - pu;
+      if (with_reverse && e > offsets[u] && !order.list_less(previous, d)) throw missing();
+      previous = d;
+      lengths[e] = double(dot(d, d));
     }
+  }
+  // The saved reverses: each edge u -> v names an edge of v's list whose reverse it is (as the
+  // lists are disjoint, that edge then leads to u). reverse[r] is a read anywhere in the array,
+  // so it is started well ahead: without that, most of this check's time is the waiting.
+  if (with_reverse) {
+    constexpr size_t kAhead = 32;
+    for (size_t u = 0; u < n; ++u) {
+      const NodeId end = offsets[u + 1];
+      for (EdgeId e = offsets[u]; e < end; ++e) {
+        if (e + kAhead < m)
+          __builtin_prefetch(reverse.data() + std::min<size_t>(reverse[e + kAhead], m - 1));
+        const NodeId v = targets[e];
+        const EdgeId r = reverse[e];
+        if (r < offsets[v] || r >= offsets[v + 1] || reverse[r] != e) throw missing();
+      }
+    }
+  }
+  for (double& l : lengths) l = 0.5 * std::sqrt(l);  // a square of integers below 2^53: exact
   TangentGraph g;
   g.init_geometry(grid);
   // Strictly increasing convex corners, as many as the map has: exactly its corners, which the
@@ -200,11 +248,11 @@ TangentGraph TangentGraph::from_parts(const Grid& grid, std::vector<Node> nodes,
   g.offsets_ = std::move(offsets);
   g.targets_ = std::move(targets);
   g.succ_ = std::move(succ);
-  g.lengths_.resize(g.targets_.size());
-  for (size_t u = 0; u < n; ++u)
-    for (EdgeId e = g.offsets_[u]; e < g.offsets_[u + 1]; ++e)
-      g.lengths_[e] = map_length(g.nodes_[u].point(), g.nodes_[g.targets_[e]].point());
-  g.derive_reverse();
+  g.lengths_ = std::move(lengths);
+  if (with_reverse)
+    g.reverse_ = std::move(reverse);
+  else
+    g.derive_reverse();
   return g;
 }
 
@@ -299,14 +347,60 @@ void TangentGraph::finish(unsigned threads, bool paired) {
     });
     std::copy(fresh, fresh + m, reverse_.begin());
   }
-  parallel_for(n, threads, [&](size_t u, unsigned) {
-    for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
-      const auto [b, en] = taut_range(nodes_[u].point(), targets_[e]);
-      succ_[2 * size_t{e}] = b;
-      succ_[2 * size_t{e} + 1] = en;
+  if (!paired) {
+    // The assembly from parts (the reference builder): each range on its own, by taut_range.
+    parallel_for(n, threads, [&](size_t u, unsigned) {
+      for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
+        const auto [b, en] = taut_range(nodes_[u].point(), targets_[e]);
+        succ_[2 * size_t{e}] = b;
+        succ_[2 * size_t{e} + 1] = en;
+      }
+    });
+    derive_reverse();
+    return;
+  }
+  // The build: the ranges of all edges into v in one sweep of v's list. The edges into v are
+  // the reverses of v's out-edges, so their directions (from v back to their sources) come in
+  // the list's angular order. An edge arriving from direction a in the first half of the order
+  // (angle t from the reference, the direction away from v's blocked cell) turns tautly exactly
+  // to the out-edges of the second half with angles in (180, t + 180): a prefix of the second
+  // half that grows with t. One arriving from the second half (angle t) turns to those of the
+  // first half with angles in (t - 180, 180): a suffix that shrinks as t grows. So each bound
+  // only moves forward, and the ranges are taut_range's (a test compares them edge by edge),
+  // with O(degree) taut tests per node instead of two binary searches per edge.
+  std::vector<std::vector<Point>> dirs(std::max(1u, threads));
+  parallel_for(n, threads, [&](size_t v, unsigned worker) {
+    const Node& nv = nodes_[v];
+    const Point pv = nv.point(), q = nv.quadrant.dir();
+    const AngleLess order{-q};
+    const EdgeId b0 = offsets_[v], b1 = offsets_[v + 1];
+    auto& d = dirs[worker];
+    d.resize(b1 - b0);
+    for (EdgeId i = b0; i < b1; ++i) d[i - b0] = nodes_[targets_[i]].point() - pv;
+    // taut_turn(source, v, w) with a = source - v and b = w - v.
+    const auto taut = [q](Point a, Point b) {
+      const int s = sign(cross(a, b));
+      return s != 0 && sign(cross(a, q)) == s && sign(cross(q, b)) == s;
+    };
+    const EdgeId mid =
+        b0 + EdgeId(std::partition_point(d.begin(), d.end(),
+                                         [&](Point a) { return order.half(a) == 0; }) -
+                    d.begin());
+    EdgeId p = mid;
+    for (EdgeId i = b0; i < mid; ++i) {
+      while (p < b1 && taut(d[i - b0], d[p - b0])) ++p;
+      const size_t e = reverse_[i];
+      succ_[2 * e] = mid;
+      succ_[2 * e + 1] = p;
+    }
+    p = b0;
+    for (EdgeId i = mid; i < b1; ++i) {
+      while (p < mid && !taut(d[i - b0], d[p - b0])) ++p;
+      const size_t e = reverse_[i];
+      succ_[2 * e] = p;
+      succ_[2 * e + 1] = mid;
     }
   });
-  if (!paired) derive_reverse();
 }
 
 TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) {

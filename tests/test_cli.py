@@ -148,7 +148,7 @@ class Graph(Base):
         cases = {
             "checksum mismatch": good[:60] + bytes([good[60] ^ 1]) + good[61:],
             "truncated at byte 100": good[:100],
-            "format version 9, expected 1": good[:8] + b"\x09" + good[9:],
+            "format version 9, expected 2": good[:8] + b"\x09" + good[9:],
         }
         for problem, data in cases.items():
             with open(gfile, "wb") as f:

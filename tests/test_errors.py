@@ -18,6 +18,17 @@ import sys
 import tempfile
 import unittest
 import zlib
+import ctypes
+import ctypes.util
+
+
+def xxh3_64(data):
+    """XXH3-64 (seed 0), the graph file's checksum, from Debian's libxxhash (libxxhash0, which
+    apt itself needs; libxxhash-dev builds taut): the same function the loader computes."""
+    lib = ctypes.CDLL(ctypes.util.find_library("xxhash") or "libxxhash.so.0")
+    lib.XXH3_64bits.restype = ctypes.c_uint64
+    lib.XXH3_64bits.argtypes = [ctypes.c_char_p, ctypes.c_size_t]
+    return lib.XXH3_64bits(bytes(data), len(data))
 
 TAUT = ""
 SRC = ""
@@ -169,10 +180,7 @@ def crafted_graph(folder):
     at = 52 + 16 * n + 4 * d
     begin, _ = struct.unpack_from("<II", data, at)
     struct.pack_into("<II", data, at, begin, begin)  # an empty range, inside the target's edges
-    h = 0xcbf29ce484222325
-    for b in data[:-8]:
-        h = ((h ^ b) * 0x100000001b3) & 0xffffffffffffffff
-    struct.pack_into("<Q", data, len(data) - 8, h)
+    struct.pack_into("<Q", data, len(data) - 8, xxh3_64(data[:-8]))
     return bytes(data)
 
 
@@ -301,14 +309,14 @@ CASES = [
     # ---- graph cache files (--graph) ----
     *g("empty file", b"", "truncated at byte 0 (the header is 48 bytes)"),
     *g("truncated in the header", cut(20), "truncated at byte 20 (the header is 48 bytes)"),
-    *g("truncated in the body", cut(100),
-       "truncated at byte 100 (4 nodes and 8 directed edges need 220 bytes)"),
+    *g("truncated in the body", cut(200),
+       "truncated at byte 200 (4 nodes and 8 directed edges need 252 bytes)"),
     *g("one byte too many", lambda d: good_graph(d) + b"\0",
-       "1 bytes after the end (4 nodes and 8 directed edges need 220)"),
+       "1 bytes after the end (4 nodes and 8 directed edges need 252)"),
     *g("a body byte corrupted", flip(60), "checksum mismatch (the file is corrupt)"),
-    *g("the checksum corrupted", flip(219, 0x80), "checksum mismatch (the file is corrupt)"),
+    *g("the checksum corrupted", flip(251, 0x80), "checksum mismatch (the file is corrupt)"),
     *g("node count corrupted", flip(32, 0x40), "corrupt header: 68 nodes, a 7x5 map has at most 48"),
-    *g("format version 9", set_byte(8, 9), "format version 9, expected 1"),
+    *g("format version 9", set_byte(8, 9), "format version 9, expected 2"),
     *refused("wrong magic", set_byte(0, ord("X")),
              "not a taut graph file (wrong magic bytes): refusing to overwrite it"),
     *refused("binary garbage", garbage(300),

@@ -75,7 +75,7 @@ void put64(std::string& b, size_t at, uint64_t v) {
 }
 // Recomputes the checksum, so that only the deeper checks can find a change.
 void reseal(std::string& b) {
-  put64(b, b.size() - 8, io::fnv1a64({b.data(), b.size() - 8}));
+  put64(b, b.size() - 8, io::graph_checksum({b.data(), b.size() - 8}));
 }
 
 TEST(GraphFile, RoundTripIsIdentical) {
@@ -102,9 +102,9 @@ TEST(GraphFile, LayoutIsAsDocumented) {
   const TangentGraph graph = TangentGraph::build(g, {1});
   const std::string b = io::encode_graph(graph);
   const size_t n = graph.node_count(), d = graph.targets().size();
-  EXPECT_EQ(b.size(), 48 + 12 * n + 4 * (n + 1) + 12 * d + 8);
+  EXPECT_EQ(b.size(), 48 + 12 * n + 4 * (n + 1) + 16 * d + 8);
   EXPECT_EQ(b.substr(0, 8), "TAUTGRPH");
-  EXPECT_EQ(uint8_t(b[8]), 1);    // version, little-endian
+  EXPECT_EQ(uint8_t(b[8]), 2);    // version, little-endian
   EXPECT_EQ(uint8_t(b[12]), 10);  // width
   EXPECT_EQ(uint8_t(b[16]), 8);   // height
   uint64_t hash = 0;
@@ -112,9 +112,17 @@ TEST(GraphFile, LayoutIsAsDocumented) {
   EXPECT_EQ(hash, g.hash());
   uint64_t sum = 0;
   for (int i = 0; i < 8; ++i) sum |= uint64_t(uint8_t(b[b.size() - 8 + i])) << (8 * i);
-  EXPECT_EQ(sum, io::fnv1a64({b.data(), b.size() - 8}));
+  EXPECT_EQ(sum, io::graph_checksum({b.data(), b.size() - 8}));
+  EXPECT_EQ(io::graph_checksum(""), 0x2d06800538d394c2ull);  // XXH3-64 of nothing, seed 0
   EXPECT_EQ(io::fnv1a64(""), 0xcbf29ce484222325ull);   // the FNV-1a offset basis
   EXPECT_EQ(io::fnv1a64("a"), 0xaf63dc4c8601ec8cull);  // published FNV-1a 64 test vector
+  // The arrays in their documented places: the reverse of every directed edge last.
+  const size_t reverse_at = 52 + 16 * n + 12 * d;
+  for (size_t e = 0; e < d; ++e) {
+    uint32_t r = 0;
+    for (int i = 0; i < 4; ++i) r |= uint32_t(uint8_t(b[reverse_at + 4 * e + i])) << (8 * i);
+    ASSERT_EQ(r, graph.reverse(EdgeId(e)));
+  }
 }
 
 TEST(GraphFile, EveryTruncationIsRejected) {
@@ -185,9 +193,9 @@ TEST(GraphFile, OtherVersionIsRejected) {
   const Grid g = small_map();
   std::string b = io::encode_graph(TangentGraph::build(g, {1}));
   put32(b, 8, 7);
-  expect_rejected(b, g, "format version 7, expected 1", "version 7");
+  expect_rejected(b, g, "format version 7, expected 2", "version 7");
   reseal(b);
-  expect_rejected(b, g, "format version 7, expected 1", "version 7, resealed");
+  expect_rejected(b, g, "format version 7, expected 2", "version 7, resealed");
 }
 
 TEST(GraphFile, WrongMagicIsRejected) {
@@ -261,6 +269,32 @@ TEST(GraphFile, ResealedBadArraysAreRejected) {
   check(nodes_at + 8, uint32_t(good[nodes_at + 8]) ^ 1u, "corrupt graph");  // other quadrant
   check(nodes_at + 8, 9, "corrupt graph");  // quadrant code out of range
   check(nodes_at, 1000, "corrupt graph");   // node outside the map
+  // The saved reverses: each must be an edge of the target's list whose reverse is this edge.
+  const size_t reverse_at = succ_at + 8 * d;
+  check(reverse_at, 0xffffffffu, "without its reverse");        // out of range
+  check(reverse_at, uint32_t(graph.reverse(1)), "without its reverse");  // another edge's
+  check(reverse_at + 4, 0, "without its reverse");              // not in the target's list
+  // Two edges of a list swapped (their reverses swapped to match): not in angular order.
+  {
+    std::string b = good;
+    const EdgeId e0 = graph.first_edge(0);
+    ASSERT_GE(graph.end_edge(0) - e0, 2u);
+    std::swap_ranges(b.begin() + long(targets_at + 4 * e0), b.begin() + long(targets_at + 4 * e0 + 4),
+                     b.begin() + long(targets_at + 4 * e0 + 4));
+    for (const EdgeId e : {e0, EdgeId(e0 + 1)}) {
+      const EdgeId other = e == e0 ? e0 + 1 : e0;
+      put32(b, reverse_at + 4 * e, graph.reverse(other));
+      put32(b, reverse_at + 4 * graph.reverse(other), e);
+      put64(b, succ_at + 8 * e, 0);
+    }
+    for (const EdgeId e : {e0, EdgeId(e0 + 1)}) {  // the successor ranges swapped too
+      const EdgeId other = e == e0 ? e0 + 1 : e0;
+      put32(b, succ_at + 8 * e, graph.succ_begin(other));
+      put32(b, succ_at + 8 * e + 4, graph.succ_end(other));
+    }
+    reseal(b);
+    expect_rejected(b, g, "not in angular order", "two edges swapped");
+  }
 }
 
 TEST(GraphFile, ResealedMissingNodesAreRejected) {
@@ -337,7 +371,7 @@ TEST(GraphFile, CompareGraphsNamesTheFirstDifference) {
   const size_t n = a.node_count(), d = a.targets().size();
   const size_t at = 52 + 16 * n + 4 * d;
   std::memcpy(bytes.data() + at + 4, bytes.data() + at, 4);
-  const uint64_t sum = io::fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8));
+  const uint64_t sum = io::graph_checksum(std::string_view(bytes).substr(0, bytes.size() - 8));
   for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = char(sum >> (8 * i));
   const TangentGraph b = io::decode_graph(bytes, small_map(), "x");
   EXPECT_NE(io::compare_graphs(b, a).find("the taut successors of directed edge 0 are"),

@@ -134,6 +134,37 @@ INSTANTIATE_TEST_SUITE_P(Maps, BundledMap,
                                            "empty-48-48", "maze-128-128-2", "random-64-64-20",
                                            "room-64-64-8"));
 
+// The build's arrays exactly as the reference assembly (from_adjacency: its own sort, every
+// successor range by taut_range's binary searches, every reverse by derive_reverse's search)
+// makes them: the build's faster steps (the one-sweep successor ranges, the reverses kept from
+// the scan) change no byte of the graph, and neither does the thread count.
+void expect_identical_arrays(const TangentGraph& a, const TangentGraph& b, const std::string& what) {
+  ASSERT_TRUE(std::ranges::equal(a.nodes(), b.nodes())) << what;
+  ASSERT_TRUE(std::ranges::equal(a.offsets(), b.offsets())) << what;
+  ASSERT_TRUE(std::ranges::equal(a.targets(), b.targets())) << what;
+  ASSERT_TRUE(std::ranges::equal(a.successor_ranges(), b.successor_ranges())) << what;
+  ASSERT_TRUE(std::ranges::equal(a.reverses(), b.reverses())) << what;
+  for (EdgeId e = 0; e < a.targets().size(); ++e) ASSERT_EQ(a.length(e), b.length(e)) << what;
+}
+
+TEST(TangentGraph, BuildEqualsTheReferenceAssemblyArrayByArray) {
+  std::vector<std::pair<std::string, Grid>> maps;
+  for (const char* name : {"Berlin_1_256", "Denver_2_512", "Paris_0_512", "maze-128-128-2",
+                           "random-64-64-20", "room-64-64-8", "empty-48-48"})
+    maps.emplace_back(name, load(name));
+  for (unsigned seed = 0; seed < 60; ++seed)
+    maps.emplace_back("random seed " + std::to_string(seed),
+                      test::random_grid(2 + int(seed * 7 % 31), 2 + int(seed * 13 % 29),
+                                        0.05 + 0.05 * (seed % 9), seed));
+  for (const auto& [what, grid] : maps) {
+    const TangentGraph built = TangentGraph::build(grid, {1});
+    const TangentGraph ref = test::build_reference(grid);
+    expect_identical_arrays(built, ref, what);
+    expect_identical_arrays(TangentGraph::build(grid, {2}), ref, what + ", 2 threads");
+    if (HasFatalFailure()) return;
+  }
+}
+
 TEST(TangentGraph, PaperTableOneNodeCounts) {
   const std::map<std::string, size_t> expected{
       {"Berlin_1_256", 1631}, {"Boston_2_256", 1190}, {"Milan_2_256", 2054}, {"Moscow_2_256", 2332},

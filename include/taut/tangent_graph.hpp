@@ -13,6 +13,7 @@
 
 #include "taut/geometry.hpp"
 #include "taut/grid.hpp"
+#include "taut/large_vector.hpp"
 #include "taut/visibility.hpp"
 
 namespace taut {
@@ -84,6 +85,13 @@ class TangentGraph {
   static TangentGraph from_parts(const Grid& grid, std::vector<Node> nodes,
                                  std::vector<EdgeId> offsets, std::vector<NodeId> targets,
                                  std::vector<EdgeId> succ);
+  /// The same with each edge's reverse saved too (2 per directed edge in `succ`, 1 in
+  /// `reverse`): nothing is derived but the lengths. Checks, besides from_parts' checks, that
+  /// every list is strictly in angular order and that `reverse` pairs each edge u -> v with an
+  /// edge v -> u whose reverse it is; throws std::invalid_argument otherwise.
+  static TangentGraph from_saved(const Grid& grid, std::vector<Node> nodes,
+                                 LargeVector<EdgeId> offsets, LargeVector<NodeId> targets,
+                                 LargeVector<EdgeId> succ, LargeVector<EdgeId> reverse);
 
   const Grid& grid() const { return grid_; }
   const LineOfSight& line_of_sight() const { return los_; }
@@ -122,6 +130,7 @@ class TangentGraph {
   std::span<const EdgeId> offsets() const { return offsets_; }
   std::span<const NodeId> targets() const { return targets_; }
   std::span<const EdgeId> successor_ranges() const { return succ_; }
+  std::span<const EdgeId> reverses() const { return reverse_; }
 
  private:
   // Sets the grid and everything derived from its cells alone: predicates, scanner, regions,
@@ -132,17 +141,25 @@ class TangentGraph {
   void finish(unsigned threads, bool paired = false);
   // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
   void derive_reverse();
+  // Moves saved arrays in after checking every size, index and range (from_parts, from_saved);
+  // derives the lengths, and with `with_reverse` checks reverse_ instead of deriving it.
+  static TangentGraph assemble_saved(const Grid& grid, std::vector<Node> nodes,
+                                     LargeVector<EdgeId> offsets, LargeVector<NodeId> targets,
+                                     LargeVector<EdgeId> succ, LargeVector<EdgeId> reverse,
+                                     bool with_reverse);
 
   Grid grid_;
   LineOfSight los_;
   VisibilityScanner scanner_;
   Regions regions_;
   std::vector<Node> nodes_;
-  std::vector<EdgeId> offsets_;
-  std::vector<NodeId> targets_;
-  std::vector<double> lengths_;
-  std::vector<EdgeId> succ_;
-  std::vector<EdgeId> reverse_;
+  // The per-edge arrays are huge-page backed when large (taut/large_vector.hpp): most of the
+  // cost of filling them with 4 KiB pages would be the page faults.
+  LargeVector<EdgeId> offsets_;
+  LargeVector<NodeId> targets_;
+  LargeVector<double> lengths_;
+  LargeVector<EdgeId> succ_;
+  LargeVector<EdgeId> reverse_;
   std::vector<uint32_t> word_prefix_;  // corners before each word of the corner plane
 };
 

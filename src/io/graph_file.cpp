@@ -17,13 +17,17 @@
 #include "taut/errors.hpp"
 #include "taut/io/input_file.hpp"
 
+// xxHash (Debian's libxxhash-dev), inlined here: the checksum needs no library at link time.
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace taut::io {
 
 namespace {
 
 constexpr size_t kHeaderBytes = 48;
 constexpr size_t kNodeBytes = 12;
-constexpr size_t kEdgeBytes = 12;  // target (4) + successor range (8) per directed edge
+constexpr size_t kEdgeBytes = 16;  // target (4), successor range (8), reverse (4) per directed edge
 constexpr size_t kChecksumBytes = 8;
 
 void put32(std::string& out, uint32_t v) {
@@ -43,7 +47,8 @@ uint64_t get64(std::string_view b, size_t at) {
   return v;
 }
 
-void put_array(std::string& out, std::span<const uint32_t> a) {
+template <class Span>
+void put_array(std::string& out, Span a) {
   if constexpr (std::endian::native == std::endian::little) {
     const size_t at = out.size();
     out.resize(at + 4 * a.size());
@@ -64,6 +69,8 @@ std::string map_desc(uint32_t w, uint32_t h, uint64_t hash) {
 }
 
 }  // namespace
+
+uint64_t graph_checksum(std::string_view bytes) { return XXH3_64bits(bytes.data(), bytes.size()); }
 
 uint64_t fnv1a64(std::string_view bytes, uint64_t h) {
   for (const char c : bytes) {
@@ -95,7 +102,8 @@ std::string encode_graph(const TangentGraph& graph) {
   put_array(out, graph.offsets());
   put_array(out, graph.targets());
   put_array(out, graph.successor_ranges());
-  put64(out, fnv1a64(out));
+  put_array(out, graph.reverses());
+  put64(out, graph_checksum(out));
   return out;
 }
 
@@ -156,21 +164,29 @@ Layout check_header(std::string_view head, size_t size, const std::string& name)
 }
 
 // Reads the body through read(offset, destination, bytes) (which throws when the bytes are not
-// there), straight into the final arrays; checks the checksum, the map, then every index.
+// there), straight into the final arrays (huge-page backed: no page fault per 4 KiB); checks the
+// checksum, the map, then every index.
 template <class Read>
 TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& grid,
                          const std::string& name, Read&& read) {
   auto fail = [&name](const std::string& problem) { throw InputError(name, 0, problem); };
-  uint64_t h = fnv1a64(head.substr(0, kHeaderBytes));
+  XXH3_state_t* const state = XXH3_createState();
+  if (state == nullptr) throw std::bad_alloc();
+  struct Free {
+    XXH3_state_t* s;
+    ~Free() { XXH3_freeState(s); }
+  } free_state{state};
+  XXH3_64bits_reset(state);
+  XXH3_64bits_update(state, head.data(), kHeaderBytes);
   size_t at = kHeaderBytes;
   std::string node_bytes(kNodeBytes * l.n, '\0');
   read(at, node_bytes.data(), node_bytes.size());
-  h = fnv1a64(node_bytes, h);
+  XXH3_64bits_update(state, node_bytes.data(), node_bytes.size());
   at += node_bytes.size();
   auto read_array = [&](size_t count) {
-    std::vector<uint32_t> a(count);
+    LargeVector<uint32_t> a(count);
     read(at, a.data(), 4 * count);
-    h = fnv1a64({reinterpret_cast<const char*>(a.data()), 4 * count}, h);
+    XXH3_64bits_update(state, a.data(), 4 * count);
     if constexpr (std::endian::native != std::endian::little) {
       for (uint32_t& v : a)
         v = (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
@@ -178,12 +194,14 @@ TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& gri
     at += 4 * count;
     return a;
   };
-  std::vector<EdgeId> offsets = read_array(l.n + 1);
-  std::vector<NodeId> targets = read_array(l.d);
-  std::vector<EdgeId> succ = read_array(2 * l.d);
+  LargeVector<EdgeId> offsets = read_array(l.n + 1);
+  LargeVector<NodeId> targets = read_array(l.d);
+  LargeVector<EdgeId> succ = read_array(2 * l.d);
+  LargeVector<EdgeId> reverse = read_array(l.d);
   char sum[kChecksumBytes];
   read(at, sum, kChecksumBytes);
-  if (get64({sum, kChecksumBytes}, 0) != h) fail("checksum mismatch (the file is corrupt)");
+  if (get64({sum, kChecksumBytes}, 0) != XXH3_64bits_digest(state))
+    fail("checksum mismatch (the file is corrupt)");
   if (l.width != uint32_t(grid.width()) || l.height != uint32_t(grid.height()) ||
       l.hash != grid.hash())
     fail("made for a " + map_desc(l.width, l.height, l.hash) + ", this map is " +
@@ -200,12 +218,13 @@ TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& gri
     nodes[i].vy = int32_t(vy);
     nodes[i].quadrant = Quadrant{int8_t(q & 1 ? -1 : 1), int8_t(q & 2 ? -1 : 1)};
   }
-  // from_parts checks every index and range, and that the nodes are exactly the map's convex
-  // corners in row-major order (node_at ranks a corner among all of them).
+  // from_saved checks every index and range, the angular order and the reverses, and that the
+  // nodes are exactly the map's convex corners in row-major order (node_at ranks a corner among
+  // all of them).
   TangentGraph graph;
   try {
-    graph = TangentGraph::from_parts(grid, std::move(nodes), std::move(offsets), std::move(targets),
-                                     std::move(succ));
+    graph = TangentGraph::from_saved(grid, std::move(nodes), std::move(offsets),
+                                     std::move(targets), std::move(succ), std::move(reverse));
   } catch (const std::invalid_argument& e) {
     fail(std::string("corrupt graph: ") + e.what());
   }

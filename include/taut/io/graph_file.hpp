@@ -11,7 +11,7 @@
 namespace taut::io {
 
 /// The format version this code writes and the only one it reads.
-inline constexpr uint32_t kGraphFormatVersion = 1;
+inline constexpr uint32_t kGraphFormatVersion = 2;
 /// The file's first 8 bytes.
 inline constexpr std::string_view kGraphMagic{"TAUTGRPH", 8};
 
@@ -44,8 +44,11 @@ TangentGraph load_graph(const std::string& path, const Grid& grid);
 /// --verify` compares a loaded file with a fresh build this way.
 std::string compare_graphs(const TangentGraph& file, const TangentGraph& fresh);
 
-/// 64-bit FNV-1a of a byte string (the file's checksum); pass a previous result as `h` to
-/// continue over more bytes.
+/// The file's checksum: XXH3-64 (seed 0) of a byte string (docs/graph-format.md).
+uint64_t graph_checksum(std::string_view bytes);
+
+/// 64-bit FNV-1a of a byte string (format version 1's checksum, and Grid::hash's function); pass
+/// a previous result as `h` to continue over more bytes.
 uint64_t fnv1a64(std::string_view bytes, uint64_t h = 0xcbf29ce484222325ull);
 
 }  // namespace taut::io
