@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "bench_lib.hpp"
@@ -49,7 +52,58 @@ struct Settings {
   unsigned build_threads = 1;
   bool summary = true;
   bool quick = false;
+  int shard = 1, shards = 1;  // --shard I/N: the units u (0-based) with u % N == I - 1
+  bool resume = false;
 };
+
+// The comment keys that must agree for --resume (and for scripts/merge_runs.py --shards, which
+// also allows the shard to differ): what decides which rows a run writes.
+const std::vector<std::string> kSettingKeys = {"maps",       "queries",      "k",
+                                               "methods",    "grid_k_max",   "time_limit_ms",
+                                               "repetitions", "build_threads", "infer",
+                                               "rhcf_seed",  "shard"};
+
+std::string setting(const std::vector<std::string>& comments, const std::string& key) {
+  for (const std::string& c : comments)
+    if (c.rfind(key + ": ", 0) == 0) return c.substr(key.size() + 2);
+  return "";
+}
+
+// A TSV file of a previous run as its lines: comments (without "# "), the header, and every
+// complete row (a last line without its newline, or of the wrong width, was cut by a stop and
+// is left out).
+struct PreviousTsv {
+  std::vector<std::string> comments, rows;
+  std::string header;
+};
+PreviousTsv read_previous(const std::string& path) {
+  PreviousTsv t;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return t;
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  size_t width = 0;
+  for (size_t at = 0; at < text.size();) {
+    const size_t nl = text.find('\n', at);
+    if (nl == std::string::npos) break;  // cut in the middle of a line
+    const std::string line = text.substr(at, nl - at);
+    at = nl + 1;
+    if (line.rfind("# ", 0) == 0) {
+      t.comments.push_back(line.substr(2));
+    } else if (t.header.empty()) {
+      t.header = line;
+      width = size_t(std::count(line.begin(), line.end(), '\t'));
+    } else if (!line.empty() && size_t(std::count(line.begin(), line.end(), '\t')) == width) {
+      t.rows.push_back(line);
+    }
+  }
+  return t;
+}
+
+std::string field(const std::string& row, size_t index) {
+  size_t at = 0;
+  for (size_t i = 0; i < index; ++i) at = row.find('\t', at) + 1;
+  return row.substr(at, row.find('\t', at) - at);
+}
 
 std::string join(const auto& v, const char* sep = ",") {
   std::ostringstream s;
@@ -120,8 +174,13 @@ int run_bench(const Settings& s, const std::string& command_line) {
   fs::create_directories(s.out);
   const std::string runs_path = (fs::path(s.out) / "runs.tsv").string();
   const std::string graphs_path = (fs::path(s.out) / "graphs.tsv").string();
-  std::ofstream runs(runs_path), graphs(graphs_path);
-  if (!runs || !graphs) throw InputError(s.out, 0, "cannot write runs.tsv and graphs.tsv there");
+  // --resume: the finished units of the previous run in this directory are kept (read before
+  // the files are written again).
+  PreviousTsv old_runs, old_graphs;
+  if (s.resume) {
+    old_runs = read_previous(runs_path);
+    old_graphs = read_previous(graphs_path);
+  }
 
   const MachineInfo mi = machine_info();
   std::vector<std::string> comments = {
@@ -149,13 +208,47 @@ int run_bench(const Settings& s, const std::string& command_line) {
                      "a smaller K is the moment its K-th path was found, inferred = 1)"
                    : "off (one run per K)"),
       "rhcf_seed: " + std::to_string(s.seed),
+      "shard: " + std::to_string(s.shard) + "/" + std::to_string(s.shards) +
+          " (the (map, query) units u, counted from 0 over the maps in order, with u % " +
+          std::to_string(s.shards) + " = " + std::to_string(s.shard - 1) + ")",
   };
+  // The units (map, query) already complete in the previous runs.tsv: every row of each.
+  std::set<std::pair<std::string, std::string>> done_units;
+  std::vector<std::string> kept_rows, kept_graphs;
+  if (s.resume && !old_runs.header.empty()) {
+    for (const std::string& key : kSettingKeys)
+      if (setting(old_runs.comments, key) != setting(comments, key))
+        throw InputError(runs_path, 0,
+                         "--resume: made with other settings (" + key + ": '" +
+                             setting(old_runs.comments, key) + "' there, '" +
+                             setting(comments, key) + "' now)");
+    if (old_runs.header != join(run_columns(), "\t"))
+      throw InputError(runs_path, 0, "--resume: other columns than this taut-bench writes");
+    size_t rows_per_unit = 0;
+    for (const std::string& method : s.methods) rows_per_unit += ks_for(s, method).size();
+    std::map<std::pair<std::string, std::string>, size_t> count;
+    for (const std::string& r : old_runs.rows) ++count[{field(r, 0), field(r, 1)}];
+    for (const auto& [unit, n] : count)
+      if (n == rows_per_unit) done_units.insert(unit);
+    for (const std::string& r : old_runs.rows)
+      if (done_units.count({field(r, 0), field(r, 1)})) kept_rows.push_back(r);
+    if (old_graphs.header == join(graph_columns(), "\t")) kept_graphs = old_graphs.rows;
+    comments.push_back("resumed: " + std::to_string(done_units.size()) +
+                       " finished (map, query) units kept from the previous runs.tsv");
+  }
+  std::set<std::string> graphs_done;
+  for (const std::string& r : kept_graphs) graphs_done.insert(field(r, 0));
+
+  std::ofstream runs(runs_path), graphs(graphs_path);
+  if (!runs || !graphs) throw InputError(s.out, 0, "cannot write runs.tsv and graphs.tsv there");
   for (const std::string& c : comments) {
     runs << "# " << c << '\n';
     graphs << "# " << c << '\n';
   }
   runs << join(run_columns(), "\t") << '\n';
   graphs << join(graph_columns(), "\t") << '\n';
+  for (const std::string& r : kept_rows) runs << r << '\n';
+  for (const std::string& r : kept_graphs) graphs << r << '\n';
   runs.flush();
   graphs.flush();
 
@@ -174,9 +267,18 @@ int run_bench(const Settings& s, const std::string& command_line) {
     }
     inputs.emplace_back(std::move(grid), std::move(qs));
   }
-  size_t total = 0;
-  for (const auto& [g, qs] : inputs)
-    for (const std::string& method : s.methods) total += qs.size() * ks_for(s, method).size();
+  // This run's units: the shard's share, less those finished before.
+  std::vector<std::vector<bool>> todo(inputs.size());
+  size_t total = 0, unit = 0;
+  for (size_t mi_ = 0; mi_ < inputs.size(); ++mi_) {
+    const std::string name = map_name(s.maps[mi_]);
+    for (const Query& q : inputs[mi_].second) {
+      const bool mine = int(unit++ % size_t(s.shards)) == s.shard - 1;
+      todo[mi_].push_back(mine && !done_units.count({name, std::to_string(q.id)}));
+      if (todo[mi_].back())
+        for (const std::string& method : s.methods) total += ks_for(s, method).size();
+    }
+  }
   Progress progress(total, isatty(STDERR_FILENO));
   size_t done = 0;
   const double limit_ms = s.time_limit_s * 1000;
@@ -184,6 +286,7 @@ int run_bench(const Settings& s, const std::string& command_line) {
 
   for (size_t mi_ = 0; mi_ < s.maps.size(); ++mi_) {
     const std::string name = map_name(s.maps[mi_]);
+    if (std::find(todo[mi_].begin(), todo[mi_].end(), true) == todo[mi_].end()) continue;
     MapContext ctx(name, inputs[mi_].first, s.build_threads);
     const std::vector<Query>& qs = inputs[mi_].second;
     const auto uses = [&](const char* m) {
@@ -207,6 +310,7 @@ int run_bench(const Settings& s, const std::string& command_line) {
     const bool rh = uses("rhcf"), ha = uses("hastar") || uses("htheta");
     const MapContext::GraphSize size =
         ctx.graph_size((fs::path(s.out) / "graphs" / (name + ".tgraph")).string());
+    if (!graphs_done.count(name))
     graphs << name << '\t' << grid.width() << '\t' << grid.height() << '\t' << free_cells << '\t'
            << ctx.words().obstacle_count() << '\t' << build_ms << '\t' << ctx.graph().node_count()
            << '\t' << ctx.graph().edge_count() << '\t' << size.bytes << '\t' << size.kind << '\t'
@@ -215,7 +319,9 @@ int run_bench(const Settings& s, const std::string& command_line) {
            << (rh ? std::to_string(ctx.rhcf().edge_count()) : "-") << '\n';
     graphs.flush();
 
-    for (const Query& q : qs)
+    for (size_t qi = 0; qi < qs.size(); ++qi) {
+      if (!todo[mi_][qi]) continue;
+      const Query& q = qs[qi];
       for (const std::string& method : s.methods) {
         const std::vector<int> ks = ks_for(s, method);
         // A monotone method runs once, at the largest K; the row of each K comes from the time
@@ -255,6 +361,7 @@ int run_bench(const Settings& s, const std::string& command_line) {
           runs.flush();
         }
       }
+    }
     if (!isatty(STDERR_FILENO))
       std::fprintf(
           stderr, "taut-bench: %s done (%zu/%zu runs, %s)\n", name.c_str(), done, total,
@@ -319,6 +426,14 @@ int main(int argc, char** argv) {
                "run every K separately (default: every method but paper runs once at its largest "
                "K and the row of a smaller K is the time its K-th path was found)");
   app.add_flag("--no-summary", no_summary, "do not write summary.md and the figures");
+  std::string shard_text;
+  app.add_option("--shard", shard_text,
+                 "run only share I of N (I in 1..N) of the (map, query) units, round robin; "
+                 "scripts/merge_runs.py --shards merges the N outputs")
+      ->type_name("I/N");
+  app.add_flag("--resume", s.resume,
+               "keep the finished (map, query) units of --out's runs.tsv (same settings) and run "
+               "only the others");
   std::string summarize_dir;
   CLI::App* sum =
       app.add_subcommand("summarize", "turn DIR/runs.tsv into DIR/summary.md and figures");
@@ -383,6 +498,27 @@ int main(int argc, char** argv) {
                    "taut-bench: need at least one map, K and method, a positive time limit and "
                    "(without --scen) at least one query\n");
       return 2;
+    }
+    if (!shard_text.empty()) {
+      const size_t slash = shard_text.find('/');
+      int i = 0, n = 0;
+      size_t used_i = 0, used_n = 0;
+      try {
+        if (slash != std::string::npos) {
+          i = std::stoi(shard_text.substr(0, slash), &used_i);
+          n = std::stoi(shard_text.substr(slash + 1), &used_n);
+        }
+      } catch (const std::exception&) {
+        used_i = 0;
+      }
+      if (slash == std::string::npos || used_i != slash || used_i == 0 ||
+          used_n != shard_text.size() - slash - 1 || n < 1 || i < 1 || i > n) {
+        std::fprintf(stderr, "taut-bench: --shard: '%s' is not I/N with 1 <= I <= N\n",
+                     shard_text.c_str());
+        return 2;
+      }
+      s.shard = i;
+      s.shards = n;
     }
     s.infer = !no_infer;
     s.summary = !no_summary;

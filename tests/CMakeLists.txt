@@ -117,4 +117,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py
                    $<TARGET_FILE:taut_cli> ${PROJECT_SOURCE_DIR})
   set_tests_properties(determinism PROPERTIES TIMEOUT 600)
+  # taut-bench --shard and --resume, and scripts/merge_runs.py --shards (a few seconds).
+  if(TAUT_BUILD_BENCH)
+    add_test(NAME bench_shards
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_shards.py
+                     $<TARGET_FILE:taut_bench> ${PROJECT_SOURCE_DIR}/scripts/merge_runs.py
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties(bench_shards PROPERTIES TIMEOUT 300)
+  endif()
 endif()
