@@ -8,8 +8,8 @@
 
 namespace {
 
-const char* kMaps[] = {"Berlin_1_256", "Boston_2_256", "Milan_2_256",  "Moscow_2_256",
-                       "Sydney_1_256", "Denver_2_512", "London_2_512", "Paris_0_512",
+const char* kMaps[] = {"Berlin_1_256",  "Boston_2_256", "Milan_2_256",  "Moscow_2_256",
+                       "Sydney_1_256",  "Denver_2_512", "London_2_512", "Paris_0_512",
                        "Berlin_0_1024", "London_2_1024"};
 
 void BM_Build(benchmark::State& state, std::string name, unsigned threads) {

@@ -58,10 +58,9 @@ struct Settings {
 
 // The comment keys that must agree for --resume (and for scripts/merge_runs.py --shards, which
 // also allows the shard to differ): what decides which rows a run writes.
-const std::vector<std::string> kSettingKeys = {"maps",       "queries",      "k",
-                                               "methods",    "grid_k_max",   "time_limit_ms",
-                                               "repetitions", "build_threads", "infer",
-                                               "rhcf_seed",  "shard"};
+const std::vector<std::string> kSettingKeys = {
+    "maps",        "queries",       "k",     "methods",   "grid_k_max", "time_limit_ms",
+    "repetitions", "build_threads", "infer", "rhcf_seed", "shard"};
 
 std::string setting(const std::vector<std::string>& comments, const std::string& key) {
   for (const std::string& c : comments)
@@ -239,18 +238,27 @@ int run_bench(const Settings& s, const std::string& command_line) {
   std::set<std::string> graphs_done;
   for (const std::string& r : kept_graphs) graphs_done.insert(field(r, 0));
 
-  std::ofstream runs(runs_path), graphs(graphs_path);
+  // Each file is written whole under a temporary name and renamed into place, then appended
+  // to: a stop while a resumed run rewrites it cannot lose the rows it keeps.
+  const auto start_file = [&](const std::string& path, const std::vector<std::string>& columns,
+                              const std::vector<std::string>& rows) {
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      for (const std::string& c : comments) f << "# " << c << '\n';
+      f << join(columns, "\t") << '\n';
+      for (const std::string& r : rows) f << r << '\n';
+      if (!f.flush()) throw InputError(s.out, 0, "cannot write runs.tsv and graphs.tsv there");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) throw InputError(path, 0, "cannot write file: " + ec.message());
+  };
+  start_file(runs_path, run_columns(), kept_rows);
+  start_file(graphs_path, graph_columns(), kept_graphs);
+  std::ofstream runs(runs_path, std::ios::binary | std::ios::app),
+      graphs(graphs_path, std::ios::binary | std::ios::app);
   if (!runs || !graphs) throw InputError(s.out, 0, "cannot write runs.tsv and graphs.tsv there");
-  for (const std::string& c : comments) {
-    runs << "# " << c << '\n';
-    graphs << "# " << c << '\n';
-  }
-  runs << join(run_columns(), "\t") << '\n';
-  graphs << join(graph_columns(), "\t") << '\n';
-  for (const std::string& r : kept_rows) runs << r << '\n';
-  for (const std::string& r : kept_graphs) graphs << r << '\n';
-  runs.flush();
-  graphs.flush();
 
   // Load everything first so that a bad map or scenario fails before hours of work.
   std::vector<std::pair<Grid, std::vector<Query>>> inputs;
@@ -310,13 +318,14 @@ int run_bench(const Settings& s, const std::string& command_line) {
     const bool rh = uses("rhcf"), ha = uses("hastar") || uses("htheta");
     const MapContext::GraphSize size =
         ctx.graph_size((fs::path(s.out) / "graphs" / (name + ".tgraph")).string());
-    if (!graphs_done.count(name))
-    graphs << name << '\t' << grid.width() << '\t' << grid.height() << '\t' << free_cells << '\t'
-           << ctx.words().obstacle_count() << '\t' << build_ms << '\t' << ctx.graph().node_count()
-           << '\t' << ctx.graph().edge_count() << '\t' << size.bytes << '\t' << size.kind << '\t'
-           << ms_or_dash(ha, ctx.hastar_build_ms()) << '\t' << ms_or_dash(rh, ctx.rhcf_build_ms())
-           << '\t' << (rh ? std::to_string(ctx.rhcf().node_count()) : "-") << '\t'
-           << (rh ? std::to_string(ctx.rhcf().edge_count()) : "-") << '\n';
+    if (!graphs_done.count(name)) {  // a resumed run keeps the row it has
+      graphs << name << '\t' << grid.width() << '\t' << grid.height() << '\t' << free_cells << '\t'
+             << ctx.words().obstacle_count() << '\t' << build_ms << '\t' << ctx.graph().node_count()
+             << '\t' << ctx.graph().edge_count() << '\t' << size.bytes << '\t' << size.kind << '\t'
+             << ms_or_dash(ha, ctx.hastar_build_ms()) << '\t' << ms_or_dash(rh, ctx.rhcf_build_ms())
+             << '\t' << (rh ? std::to_string(ctx.rhcf().node_count()) : "-") << '\t'
+             << (rh ? std::to_string(ctx.rhcf().edge_count()) : "-") << '\n';
+    }
     graphs.flush();
 
     for (size_t qi = 0; qi < qs.size(); ++qi) {

@@ -11,7 +11,9 @@ namespace taut::detail {
 
 namespace {
 constexpr size_t kHuge = size_t{2} << 20;
-size_t rounded(size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
+size_t rounded(size_t bytes) {
+  return (bytes + kHuge - 1) / kHuge * kHuge;
+}
 }  // namespace
 
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -21,8 +23,8 @@ void* map_large(size_t bytes) {
   const size_t size = rounded(bytes);
   // Map one huge page more than needed and trim both ends to a 2 MiB boundary: only a 2 MiB
   // aligned range can be a huge page.
-  void* raw = ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
-                     -1, 0);
+  void* raw =
+      ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) throw std::bad_alloc();
   const uintptr_t begin = reinterpret_cast<uintptr_t>(raw);
   const uintptr_t aligned = (begin + kHuge - 1) / kHuge * kHuge;
@@ -34,12 +36,18 @@ void* map_large(size_t bytes) {
   return p;
 }
 
-void unmap_large(void* p, size_t bytes) noexcept { ::munmap(p, rounded(bytes)); }
+void unmap_large(void* p, size_t bytes) noexcept {
+  ::munmap(p, rounded(bytes));
+}
 
 #else
 
-void* map_large(size_t bytes) { return ::operator new(bytes); }
-void unmap_large(void* p, size_t) noexcept { ::operator delete(p); }
+void* map_large(size_t bytes) {
+  return ::operator new(bytes);
+}
+void unmap_large(void* p, size_t) noexcept {
+  ::operator delete(p);
+}
 
 #endif
 

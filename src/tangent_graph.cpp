@@ -224,7 +224,7 @@ TangentGraph TangentGraph::assemble_saved(const Grid& grid, std::vector<Node> no
   if (with_reverse) {
     constexpr size_t kAhead = 32;
     for (size_t u = 0; u < n; ++u) {
-      const NodeId end = offsets[u + 1];
+      const EdgeId end = offsets[u + 1];
       for (EdgeId e = offsets[u]; e < end; ++e) {
         if (e + kAhead < m)
           __builtin_prefetch(reverse.data() + std::min<size_t>(reverse[e + kAhead], m - 1));
@@ -234,7 +234,8 @@ TangentGraph TangentGraph::assemble_saved(const Grid& grid, std::vector<Node> no
       }
     }
   }
-  for (double& l : lengths) l = 0.5 * std::sqrt(l);  // a square of integers below 2^53: exact
+  // dot(d, d) is an integer below 2^53, held exactly: the lengths are map_length's.
+  for (double& l : lengths) l = 0.5 * std::sqrt(l);
   TangentGraph g;
   g.init_geometry(grid);
   // Strictly increasing convex corners, as many as the map has: exactly its corners, which the
@@ -371,17 +372,14 @@ void TangentGraph::finish(unsigned threads, bool paired) {
   std::vector<std::vector<Point>> dirs(std::max(1u, threads));
   parallel_for(n, threads, [&](size_t v, unsigned worker) {
     const Node& nv = nodes_[v];
-    const Point pv = nv.point(), q = nv.quadrant.dir();
-    const AngleLess order{-q};
+    const Point pv = nv.point();
+    const AngleLess order{-nv.quadrant.dir()};
     const EdgeId b0 = offsets_[v], b1 = offsets_[v + 1];
     auto& d = dirs[worker];
     d.resize(b1 - b0);
     for (EdgeId i = b0; i < b1; ++i) d[i - b0] = nodes_[targets_[i]].point() - pv;
-    // taut_turn(source, v, w) with a = source - v and b = w - v.
-    const auto taut = [q](Point a, Point b) {
-      const int s = sign(cross(a, b));
-      return s != 0 && sign(cross(a, q)) == s && sign(cross(q, b)) == s;
-    };
+    // taut_turn(source, v, w) from the directions a = source - v and b = w - v.
+    const auto taut = [&nv](Point a, Point b) { return taut_turn(a, Point{0, 0}, b, nv.quadrant); };
     const EdgeId mid =
         b0 + EdgeId(std::partition_point(d.begin(), d.end(),
                                          [&](Point a) { return order.half(a) == 0; }) -

@@ -271,15 +271,16 @@ TEST(GraphFile, ResealedBadArraysAreRejected) {
   check(nodes_at, 1000, "corrupt graph");   // node outside the map
   // The saved reverses: each must be an edge of the target's list whose reverse is this edge.
   const size_t reverse_at = succ_at + 8 * d;
-  check(reverse_at, 0xffffffffu, "without its reverse");        // out of range
+  check(reverse_at, 0xffffffffu, "without its reverse");                 // out of range
   check(reverse_at, uint32_t(graph.reverse(1)), "without its reverse");  // another edge's
-  check(reverse_at + 4, 0, "without its reverse");              // not in the target's list
+  check(reverse_at + 4, 0, "without its reverse");                       // not in the target's list
   // Two edges of a list swapped (their reverses swapped to match): not in angular order.
   {
     std::string b = good;
     const EdgeId e0 = graph.first_edge(0);
     ASSERT_GE(graph.end_edge(0) - e0, 2u);
-    std::swap_ranges(b.begin() + long(targets_at + 4 * e0), b.begin() + long(targets_at + 4 * e0 + 4),
+    std::swap_ranges(b.begin() + long(targets_at + 4 * e0),
+                     b.begin() + long(targets_at + 4 * e0 + 4),
                      b.begin() + long(targets_at + 4 * e0 + 4));
     for (const EdgeId e : {e0, EdgeId(e0 + 1)}) {
       const EdgeId other = e == e0 ? e0 + 1 : e0;

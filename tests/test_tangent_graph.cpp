@@ -138,7 +138,8 @@ INSTANTIATE_TEST_SUITE_P(Maps, BundledMap,
 // successor range by taut_range's binary searches, every reverse by derive_reverse's search)
 // makes them: the build's faster steps (the one-sweep successor ranges, the reverses kept from
 // the scan) change no byte of the graph, and neither does the thread count.
-void expect_identical_arrays(const TangentGraph& a, const TangentGraph& b, const std::string& what) {
+void expect_identical_arrays(const TangentGraph& a, const TangentGraph& b,
+                             const std::string& what) {
   ASSERT_TRUE(std::ranges::equal(a.nodes(), b.nodes())) << what;
   ASSERT_TRUE(std::ranges::equal(a.offsets(), b.offsets())) << what;
   ASSERT_TRUE(std::ranges::equal(a.targets(), b.targets())) << what;

@@ -38,16 +38,15 @@ struct LargeAllocator {
   T* allocate(size_t n) {
     if (n > size_t(-1) / sizeof(T)) throw std::bad_alloc();
     const size_t bytes = n * sizeof(T);
-    if (bytes >= detail::kLargeAllocationBytes)
-      return static_cast<T*>(detail::map_large(bytes));
-    return static_cast<T*>(::operator new(bytes, std::align_val_t{alignof(T)}));
+    if (bytes >= detail::kLargeAllocationBytes) return static_cast<T*>(detail::map_large(bytes));
+    return static_cast<T*>(::operator new (bytes, std::align_val_t{alignof(T)}));
   }
   void deallocate(T* p, size_t n) noexcept {
     const size_t bytes = n * sizeof(T);
     if (bytes >= detail::kLargeAllocationBytes)
       detail::unmap_large(p, bytes);
     else
-      ::operator delete(p, std::align_val_t{alignof(T)});
+      ::operator delete (p, std::align_val_t{alignof(T)});
   }
   friend bool operator==(const LargeAllocator&, const LargeAllocator&) { return true; }
 };

@@ -70,7 +70,9 @@ std::string map_desc(uint32_t w, uint32_t h, uint64_t hash) {
 
 }  // namespace
 
-uint64_t graph_checksum(std::string_view bytes) { return XXH3_64bits(bytes.data(), bytes.size()); }
+uint64_t graph_checksum(std::string_view bytes) {
+  return XXH3_64bits(bytes.data(), bytes.size());
+}
 
 uint64_t fnv1a64(std::string_view bytes, uint64_t h) {
   for (const char c : bytes) {
@@ -223,8 +225,8 @@ TangentGraph decode_body(std::string_view head, const Layout& l, const Grid& gri
   // all of them).
   TangentGraph graph;
   try {
-    graph = TangentGraph::from_saved(grid, std::move(nodes), std::move(offsets),
-                                     std::move(targets), std::move(succ), std::move(reverse));
+    graph = TangentGraph::from_saved(grid, std::move(nodes), std::move(offsets), std::move(targets),
+                                     std::move(succ), std::move(reverse));
   } catch (const std::invalid_argument& e) {
     fail(std::string("corrupt graph: ") + e.what());
   }
