@@ -135,6 +135,29 @@ class RadixHeap {
     uint64_t key;
     uint32_t id;
   };
+  // A bucket: a vector whose append is inlined wherever the heap is pushed (std::vector's is
+  // left out of line at some of the bound's call sites, at a few percent of a short query).
+  class Bucket {
+   public:
+    [[gnu::always_inline]] void push_back(const Entry& e) {
+      if (size_ == items_.size()) [[unlikely]]
+        grow();
+      items_[size_++] = e;
+    }
+    bool empty() const { return size_ == 0; }
+    size_t size() const { return size_; }
+    void clear() { size_ = 0; }
+    void pop_back() { --size_; }
+    Entry& back() { return items_[size_ - 1]; }
+    Entry& operator[](size_t i) { return items_[i]; }
+    const Entry* begin() const { return items_.data(); }
+    const Entry* end() const { return items_.data() + size_; }
+
+   private:
+    [[gnu::noinline]] void grow() { items_.resize(std::max<size_t>(16, 2 * items_.size())); }
+    std::vector<Entry> items_;  // its size is the capacity; the first size_ are in use
+    size_t size_ = 0;
+  };
   static uint64_t key_of(double f) { return std::bit_cast<uint64_t>(f + 0.0); }
   static double value_of(uint64_t key) { return std::bit_cast<double>(key); }
   void clear() {
@@ -160,7 +183,7 @@ class RadixHeap {
       // all land in lower buckets.
       const size_t i = size_t(std::countr_zero(used_)) + 1;
       used_ &= used_ - 1;
-      std::vector<Entry>& b = buckets_[i];
+      Bucket& b = buckets_[i];
       uint64_t m = b[0].key;
       for (const Entry& e : b) m = std::min(m, e.key);
       last_ = m;
@@ -171,7 +194,7 @@ class RadixHeap {
       }
       b.clear();
     }
-    std::vector<Entry>& z = buckets_[0];
+    Bucket& z = buckets_[0];
     size_t best = z.size() - 1;
     if (ties_by_id_)
       for (size_t j = 0; j + 1 < z.size(); ++j)
@@ -187,7 +210,7 @@ class RadixHeap {
   size_t bucket(uint64_t key) const {
     return key == last_ ? 0 : size_t(64 - std::countl_zero(key ^ last_));
   }
-  std::array<std::vector<Entry>, 65> buckets_;
+  std::array<Bucket, 65> buckets_;
   uint64_t last_ = 0;
   size_t size_ = 0;
   uint64_t used_ = 0;  // bit b - 1 set: bucket b (1..64) is not empty
@@ -514,12 +537,13 @@ class Search {
   // An exact bound `value` whose continuation is at `at` in the witness pool becomes the path's
   // witness; or, when the continuation passes a vertex twice (and the search has gone on long
   // without a new path), a raise, the vertex added to `conflicts` for the path's next bound.
-  double accept_witness(uint32_t id, double value, size_t at, std::vector<NodeId> conflicts,
-                        bool& exact);
+  [[gnu::noinline]] double accept_witness(uint32_t id, double value, size_t at,
+                                          std::vector<NodeId> conflicts, bool& exact);
   // simple_bound's search again, over (edge, which of `conflicts` passed) so that each of those
   // vertices is passed at most once; its continuation at the end of the witness pool when exact.
+  // (Not inlined: it is rare, and inlined it would crowd simple_bound's own hot loop.)
   template <class Blocked, class Touches, class Separated>
-  double conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
+  [[gnu::noinline]] double conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
                          const std::vector<NodeId>& conflicts, Blocked& blocked,
                          Touches& touches, Separated& separated);
   void remember_dead_region();
@@ -1028,7 +1052,8 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     return accept_witness(id, r, at, conflicts, exact);
   }
   for (uint64_t pops = 0; !open.empty(); ++pops) {
-    if (separated(pops)) return kInf;
+    // (separated(pops), written out: the loop is hot.)
+    if (apart && pops >= kBoundBudget && (!back_step() || (apart && !fwd_step()))) return kInf;
     if ((pops & 63) == 63 && stop_now()) return floor;
     const RadixHeap::Entry top = open.pop();
     // Every key left is at least this one. Stop early only with a raise in hand.
