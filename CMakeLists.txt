@@ -58,6 +58,7 @@ add_library(taut
   src/geometry.cpp
   src/visibility.cpp
   src/tangent_graph.cpp
+  src/graph_update.cpp
   src/search.cpp
   src/homotopy.cpp
   src/verify.cpp

@@ -90,6 +90,17 @@ def main():
             bytes([0x81, 0x24, 0x00, 0x5a, 0x00, 0x18, 0x42, 0x00, 0x10]))
         put("fuzz_graph_diff", "dense.bin", bytes([0, 0, 9, 9, 11, 1, 9, 9]) +
             bytes([0x55, 0xaa, 0x33, 0xcc, 0x0f, 0xf0, 0x96, 0x69, 0x11, 0x22, 0x44]))
+
+        # Updates: map size and cell bits, then changes (kind, x, y, size).
+        put("fuzz_graph_update", "blocks.bin", bytes([9, 9]) + bytes(11) +
+            bytes([1, 2, 2, 3, 0, 5, 5, 0, 2, 2, 2, 1, 4, 4, 4, 1, 3, 3, 3, 0]))
+        put("fuzz_graph_update", "wall.bin", bytes([11, 7]) + bytes([0, 0, 0xff, 0xf0]) + bytes(7) +
+            bytes([2, 4, 3, 1, 0, 6, 3, 0, 5, 0, 0, 7, 4, 2, 2, 0, 3, 0, 3, 0]))
+        put("fuzz_graph_update", "random.bin", bytes([13, 12]) +
+            bytes([0x81, 0x24, 0x00, 0x5a, 0x00, 0x18, 0x42, 0x00, 0x10, 0x96, 0x69, 0x11,
+                   0x22, 0x44, 0x0f, 0xf0, 0x33, 0xcc, 0x55, 0xaa]) +
+            bytes([0, 3, 4, 0, 1, 6, 6, 5, 3, 7, 7, 0, 4, 8, 8, 0, 5, 2, 9, 6, 2, 6, 6, 3,
+                   0, 0, 0, 0, 1, 12, 11, 2]))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

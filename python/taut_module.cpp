@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "taut/errors.hpp"
+#include "taut/graph_update.hpp"
 #include "taut/inflate.hpp"
 #include "taut/homotopy.hpp"
 #include "taut/io/graph_file.hpp"
@@ -44,6 +45,9 @@ struct RectsArg {  // avoid rectangles
 struct EventArg {  // cancel: anything with is_set()
   py::object obj;
 };
+struct CellsArg {  // cells (x, y): a sequence of pairs or an N x 2 integer array
+  py::object obj;
+};
 }  // namespace tautpy
 
 #define TAUT_PY_NAMED_OBJECT(Type, Name)                                         \
@@ -62,10 +66,12 @@ namespace pybind11::detail {
 TAUT_PY_NAMED_OBJECT(tautpy::PointArg, "tuple[float, float]")
 TAUT_PY_NAMED_OBJECT(tautpy::RectsArg, "Sequence[tuple[float, float, float, float]]")
 TAUT_PY_NAMED_OBJECT(tautpy::EventArg, "threading.Event | None")
+TAUT_PY_NAMED_OBJECT(tautpy::CellsArg, "Sequence[tuple[int, int]] | numpy.ndarray")
 }  // namespace pybind11::detail
 #undef TAUT_PY_NAMED_OBJECT
 
 using namespace taut;
+using tautpy::CellsArg;
 using tautpy::EventArg;
 using tautpy::PointArg;
 using tautpy::RectsArg;
@@ -666,6 +672,65 @@ void pickle_by_state(Class& cls) {
       py::arg("protocol"), "pickle support: the class, and the state of __getstate__");
 }
 
+
+// Graph.update's cells: a sequence of (x, y) pairs or an N x 2 integer array, each in the map.
+std::vector<Cell> cells_arg(const CellsArg& arg, const char* what, const Grid& grid) {
+  std::vector<Cell> out;
+  const py::object& obj = arg.obj;
+  const auto bad = [&](const std::string& why) {
+    return py::value_error(std::string("update: ") + what + ": " + why);
+  };
+  const auto add = [&](long long x, long long y) {
+    if (x < 0 || y < 0 || x >= grid.width() || y >= grid.height())
+      throw bad("cell (" + std::to_string(x) + ", " + std::to_string(y) + ") is outside the " +
+                size_text(grid) + " map");
+    out.push_back({int(x), int(y)});
+  };
+  if (py::isinstance<py::array>(obj)) {
+    const py::array a = obj.cast<py::array>();
+    if (a.size() == 0) return out;
+    if (a.ndim() != 2 || a.shape(1) != 2)
+      throw bad("expected an N x 2 array of (x, y), got shape " + repr_text(obj.attr("shape")));
+    if (a.dtype().kind() != 'i' && a.dtype().kind() != 'u')
+      throw bad("expected an integer array, got dtype " + repr_text(a.dtype()));
+    const auto cells = py::array_t<long long, py::array::forcecast>(a).unchecked<2>();
+    out.reserve(size_t(cells.shape(0)));
+    for (py::ssize_t i = 0; i < cells.shape(0); ++i) add(cells(i, 0), cells(i, 1));
+    return out;
+  }
+  if (py::isinstance<py::str>(obj) || !py::isinstance<py::iterable>(obj))
+    throw py::type_error(std::string("update: ") + what +
+                         " must be a sequence of (x, y) cells or an N x 2 array, got " +
+                         repr_text(obj));
+  for (const py::handle item : obj) {
+    if (py::isinstance<py::str>(item) || !py::isinstance<py::sequence>(item) ||
+        py::len(item) != 2)
+      throw bad("expected cells (x, y), got " + repr_text(item));
+    const py::sequence xy = item.cast<py::sequence>();
+    try {
+      add(xy[0].cast<long long>(), xy[1].cast<long long>());
+    } catch (const py::cast_error&) {
+      throw bad("expected integer cells (x, y), got " + repr_text(item));
+    }
+  }
+  return out;
+}
+
+// A new graph for `map` from `g` (the GIL released while updating).
+PyGraph updated_graph(const PyGraph& g, const std::vector<Cell>& blocked,
+                      const std::vector<Cell>& freed, std::shared_ptr<PyMap> map) {
+  TangentGraph out;
+  {
+    py::gil_scoped_release release;
+    out = map ? update_graph(*g.graph, map->grid) : update_graph(*g.graph, blocked, freed);
+  }
+  if (!map) {
+    map = std::make_shared<PyMap>(*g.map);
+    map->grid = out.grid();
+    map->path.clear();  // no longer the file's map
+  }
+  return PyGraph{std::make_shared<const TangentGraph>(std::move(out)), std::move(map), nullptr};
+}
 }  // namespace
 
 PYBIND11_MODULE(_taut, m) {
@@ -1012,6 +1077,36 @@ PYBIND11_MODULE(_taut, m) {
             return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
           }));
   pickle_by_state(graph_class);
+  graph_class
+      .def(
+          "update",
+          [](const PyGraph& g, const CellsArg& blocked, const CellsArg& freed) {
+            const std::vector<Cell> b = cells_arg(blocked, "blocked", g.map->grid);
+            const std::vector<Cell> f = cells_arg(freed, "freed", g.map->grid);
+            try {
+              return updated_graph(g, b, f, nullptr);
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(std::string("update: ") + e.what());
+            }
+          },
+          py::kw_only(), py::arg("blocked") = py::tuple(), py::arg("freed") = py::tuple(),
+          "The graph of this map with the cells in blocked blocked and those in freed free\n"
+          "(each a sequence of (x, y) cells or an N x 2 integer array); .map of the result\n"
+          "is the changed map. Recomputes only what the change can affect, and equals a fresh\n"
+          "build_graph of the changed map; this graph stays as it was (queries on it may run\n"
+          "meanwhile: the GIL is released). ValueError for a cell outside the map or in both.")
+      .def(
+          "update_from",
+          [](const PyGraph& g, std::shared_ptr<PyMap> map) {
+            if (map->grid.width() != g.map->grid.width() ||
+                map->grid.height() != g.map->grid.height())
+              throw py::value_error("update_from: the map is " + size_text(map->grid) +
+                                    ", this graph's map " + size_text(g.map->grid));
+            return updated_graph(g, {}, {}, std::move(map));
+          },
+          py::arg("map"),
+          "The graph of another map of the same size, updated from this one by the cells in\n"
+          "which the maps differ (as update); its .map is that map. ValueError for another size.");
 
   m.def(
       "build_graph",

@@ -10,7 +10,8 @@ seconds="${1:-60}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer
-                                     fuzz_ros_yaml fuzz_image fuzz_graph_diff fuzz_server)
+                                     fuzz_ros_yaml fuzz_image fuzz_graph_diff fuzz_graph_update
+                                     fuzz_server)
 dir=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DTAUT_BUILD_FUZZ=ON -DTAUT_BUILD_TESTS=OFF -DTAUT_BUILD_BENCH=OFF -DTAUT_BUILD_EXAMPLES=OFF \

@@ -1,6 +1,8 @@
 // tangent_graph.cpp: building the tangent graph and deriving its taut-successor ranges.
 #include "taut/tangent_graph.hpp"
 
+#include "angle_order.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -36,28 +38,6 @@ void parallel_for(size_t n, unsigned threads, Body&& body) {
   work(0);
   for (auto& t : pool) t.join();
 }
-
-// Angular order around a corner, starting at the direction away from its blocked cell.
-struct AngleLess {
-  Point ref;
-  int half(Point a) const {
-    const int64_t c = cross(ref, a);
-    return (c > 0 || (c == 0 && dot(ref, a) > 0)) ? 0 : 1;
-  }
-  bool operator()(Point a, Point b) const {
-    const int ha = half(a), hb = half(b);
-    if (ha != hb) return ha < hb;
-    return cross(a, b) > 0;
-  }
-  // The order of an adjacency list: by angle, collinear targets nearer first.
-  bool list_less(Point a, Point b) const {
-    const int ha = half(a), hb = half(b);
-    if (ha != hb) return ha < hb;
-    const int64_t c = cross(a, b);
-    if (c != 0) return c > 0;
-    return dot(a, a) < dot(b, b);
-  }
-};
 
 }  // namespace
 

@@ -9,6 +9,7 @@ set(TAUT_TESTS
   test_grid
   test_geometry
   test_tangent_graph
+  test_graph_update
   test_movingai
   test_graph_file
   test_answer_io
@@ -66,7 +67,7 @@ endif()
 
 # The fuzz targets replayed on their seeds and on the inputs fuzzing found bugs with (fuzz/).
 set(TAUT_FUZZ_SOURCES fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer fuzz_ros_yaml fuzz_image
-                      fuzz_graph_diff fuzz_server)
+                      fuzz_graph_diff fuzz_graph_update fuzz_server)
 set(TAUT_FUZZ_REPLAY_SOURCES test_fuzz_replay.cpp)
 foreach(f IN LISTS TAUT_FUZZ_SOURCES)
   set(src ${PROJECT_SOURCE_DIR}/fuzz/${f}.cpp)

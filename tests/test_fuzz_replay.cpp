@@ -20,6 +20,7 @@ int fuzz_answer_input(const uint8_t*, size_t);
 int fuzz_ros_yaml_input(const uint8_t*, size_t);
 int fuzz_image_input(const uint8_t*, size_t);
 int fuzz_graph_diff_input(const uint8_t*, size_t);
+int fuzz_graph_update_input(const uint8_t*, size_t);
 int fuzz_server_input(const uint8_t*, size_t);
 }
 
@@ -42,6 +43,7 @@ const Case kTargets[] = {
     {"fuzz_ros_yaml", fuzz_ros_yaml_input},
     {"fuzz_image", fuzz_image_input},
     {"fuzz_graph_diff", fuzz_graph_diff_input},
+    {"fuzz_graph_update", fuzz_graph_update_input},
 };
 
 std::string slurp(const fs::path& p) {

@@ -133,6 +133,7 @@ class TangentGraph {
   std::span<const EdgeId> reverses() const { return reverse_; }
 
  private:
+  friend class GraphUpdater;  // the incremental update (graph_update.hpp) assembles a graph too
   // Sets the grid and everything derived from its cells alone: predicates, scanner, regions,
   // the node lookup.
   void init_geometry(const Grid& grid);

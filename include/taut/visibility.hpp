@@ -52,6 +52,14 @@ class VisibilityScanner {
   template <class Visit>
   void scan_horizontal(Point src, int sx, Visit&& visit) const;
 
+  /// scan_quadrant restricted to the rays whose canonical slope dx/dy (mirrored into the
+  /// quadrant, as scan_quadrant's frame) lies in the closed interval [lo, hi] (hi may be
+  /// +infinity, den == 0, then open): the incremental graph update scans only the cone of a
+  /// changed area.
+  template <class Visit>
+  void scan_cone(Point src, int sx, int sy, Slope lo, Slope hi, ScanBuffer& buf,
+                 Visit&& visit) const;
+
   /// Calls visit for every convex corner src sees in any direction, each once.
   template <class Visit>
   void scan_all(Point src, ScanBuffer& buf, Visit&& visit) const {
@@ -71,6 +79,13 @@ class VisibilityScanner {
   // The band loop in canonical coordinates; visit gets canonical vertex coordinates.
   template <class Visit>
   void scan_canonical(const Frame& f, Point src, bool include_vertical, ScanBuffer& buf,
+                      Visit&& visit) const {
+    scan_canonical(f, src, Interval{Slope{0, 1}, Slope{1, 0}, include_vertical, false}, buf,
+                   visit);
+  }
+  // The same from the rays of one slope interval.
+  template <class Visit>
+  void scan_canonical(const Frame& f, Point src, Interval start, ScanBuffer& buf,
                       Visit&& visit) const;
 
   int width_ = 0;
@@ -101,6 +116,17 @@ void VisibilityScanner::scan_quadrant(Point src, int sx, int sy, bool include_ve
 }
 
 template <class Visit>
+void VisibilityScanner::scan_cone(Point src, int sx, int sy, Slope lo, Slope hi, ScanBuffer& buf,
+                                  Visit&& visit) const {
+  const Frame& f = frame(sx, sy);
+  const Point c{sx > 0 ? src.x : 2 * int64_t{width_} - src.x,
+                sy > 0 ? src.y : 2 * int64_t{height_} - src.y};
+  scan_canonical(f, c, Interval{lo, hi, true, hi.den != 0}, buf, [&](int mx, int my) {
+    visit(sx > 0 ? mx : width_ - mx, sy > 0 ? my : height_ - my);
+  });
+}
+
+template <class Visit>
 void VisibilityScanner::scan_horizontal(Point src, int sx, Visit&& visit) const {
   if (src.y & 1) return;  // inside a row of cells: no corner lies on this ray
   const Frame& f = frame(sx, 1);
@@ -122,8 +148,8 @@ void VisibilityScanner::scan_horizontal(Point src, int sx, Visit&& visit) const 
 }
 
 template <class Visit>
-void VisibilityScanner::scan_canonical(const Frame& f, Point s, bool include_vertical,
-                                       ScanBuffer& buf, Visit&& visit) const {
+void VisibilityScanner::scan_canonical(const Frame& f, Point s, Interval start, ScanBuffer& buf,
+                                       Visit&& visit) const {
   using detail::slope_equal;
   using detail::slope_less;
   const int64_t X0 = s.x, Y0 = s.y;
@@ -131,7 +157,7 @@ void VisibilityScanner::scan_canonical(const Frame& f, Point s, bool include_ver
   std::vector<Interval>& cur = buf.current;
   std::vector<Interval>& nxt = buf.next;
   cur.clear();
-  cur.push_back({Slope{0, 1}, Slope{1, 0}, include_vertical, false});
+  cur.push_back(start);
 
   // Removes the open slope interval (a, b) from the last interval in nxt, splitting it.
   auto remove_open = [&nxt](Slope a, Slope b) {

@@ -1,0 +1,111 @@
+// bench_update.cpp: the incremental graph update (graph_update.hpp) against a rebuild in the same
+// run. Blocks of 1, 8x8, 16x16 and 64x64 cells at random free places (a free top-left cell; the
+// block's free cells become blocked) on London_2_512 and London_2_1024, cycling through 16
+// places; "free" undoes each block on the graph that has it. Quote medians:
+//   bench_update --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "taut/graph_update.hpp"
+#include "taut/io/movingai.hpp"
+#include "taut/tangent_graph.hpp"
+
+namespace {
+
+constexpr int kPlaces = 16;
+
+struct Fixture {
+  taut::TangentGraph graph;
+  // Per block side: the cells each place blocks.
+  std::map<int, std::vector<std::vector<taut::Cell>>> blocks;
+  // Per block side: the graph with each place's block (for the "free" direction), made lazily.
+  std::map<int, std::vector<taut::TangentGraph>> blocked;
+};
+
+Fixture& fixture(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Fixture>> all;
+  auto& f = all[name];
+  if (!f) {
+    f = std::make_unique<Fixture>();
+    const taut::Grid grid =
+        taut::io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + name + ".map");
+    f->graph = taut::TangentGraph::build(grid);
+    for (const int side : {1, 8, 16, 64}) {
+      std::mt19937 rng(unsigned(side) * 7919u);
+      auto& list = f->blocks[side];
+      while (list.size() < kPlaces) {
+        const int x0 = int(rng() % unsigned(grid.width() - side + 1));
+        const int y0 = int(rng() % unsigned(grid.height() - side + 1));
+        if (grid.blocked(x0, y0)) continue;
+        std::vector<taut::Cell> cells;
+        for (int y = y0; y < y0 + side; ++y)
+          for (int x = x0; x < x0 + side; ++x)
+            if (!grid.blocked(x, y)) cells.push_back({x, y});
+        list.push_back(std::move(cells));
+      }
+    }
+  }
+  return *f;
+}
+
+void BM_Update(benchmark::State& state, std::string name, int side, bool undo) {
+  Fixture& f = fixture(name);
+  const auto& places = f.blocks[side];
+  auto& blocked = f.blocked[side];
+  if (undo && blocked.empty())
+    for (const auto& cells : places) blocked.push_back(taut::update_graph(f.graph, cells, {}));
+  size_t i = 0;
+  taut::UpdateStats stats, total;
+  for (auto _ : state) {
+    const size_t p = i++ % places.size();
+    const taut::TangentGraph g =
+        undo ? taut::update_graph(blocked[p], {}, places[p], &stats)
+             : taut::update_graph(f.graph, places[p], {}, &stats);
+    benchmark::DoNotOptimize(g.edge_count());
+    total.rescanned_nodes += stats.rescanned_nodes;
+    total.cone_scans += stats.cone_scans;
+    total.changed_lists += stats.changed_lists;
+  }
+  const double n = double(std::max<size_t>(1, i));
+  state.counters["edges"] = double(f.graph.edge_count());
+  state.counters["rescanned"] = double(total.rescanned_nodes) / n;
+  state.counters["cone_scans"] = double(total.cone_scans) / n;
+  state.counters["changed_lists"] = double(total.changed_lists) / n;
+}
+
+void BM_Rebuild(benchmark::State& state, std::string name, unsigned threads) {
+  Fixture& f = fixture(name);
+  for (auto _ : state) {
+    const taut::TangentGraph g = taut::TangentGraph::build(f.graph.grid(), {threads});
+    benchmark::DoNotOptimize(g.edge_count());
+  }
+  state.counters["edges"] = double(f.graph.edge_count());
+}
+
+int register_all() {
+  for (const char* m : {"London_2_512", "London_2_1024"}) {
+    for (const unsigned threads : {1u, 0u})
+      benchmark::RegisterBenchmark(
+          (std::string("rebuild/") + m + (threads ? "/threads:1" : "/threads:all")).c_str(),
+          BM_Rebuild, m, threads)
+          ->Unit(benchmark::kMillisecond);
+    for (const int side : {1, 8, 16, 64})
+      for (const bool undo : {false, true})
+        benchmark::RegisterBenchmark((std::string("update/") + m + "/" + std::to_string(side) +
+                                      "x" + std::to_string(side) + (undo ? "/free" : "/block"))
+                                         .c_str(),
+                                     BM_Update, m, side, undo)
+            ->Unit(benchmark::kMillisecond);
+  }
+  return 0;
+}
+const int registered = register_all();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,99 @@
+// fuzz_graph_update.cpp: the incremental graph update (graph_update.hpp) on a random small map
+// and a random sequence of changes; after every change the updated graph must equal a fresh build
+// array for array, and the graph before the change must be left as it was.
+//
+// Input: the map (fuzz_common.hpp small_grid, sides up to 16), then up to 24 changes of 4 bytes:
+// kind, x, y, size. Kinds (kind % 6): 0 toggles one cell; 1 blocks and 2 frees a size x size
+// block; 3 frees the whole 8-connected obstacle at (x, y); 4 makes a pinch at vertex (x, y) (its
+// diagonal cells blocked, the other two free); 5 toggles `size` cells along the map border.
+#include <algorithm>
+
+#include "fuzz_common.hpp"
+#include "taut/graph_update.hpp"
+#include "taut/tangent_graph.hpp"
+
+namespace {
+
+using namespace taut;
+
+void obstacle(const Grid& g, Cell c, std::vector<Cell>& out) {
+  std::vector<Cell> todo{c};
+  std::vector<uint8_t> seen(size_t(g.width()) * size_t(g.height()), 0);
+  seen[size_t(c.y) * size_t(g.width()) + size_t(c.x)] = 1;
+  while (!todo.empty()) {
+    const Cell a = todo.back();
+    todo.pop_back();
+    out.push_back(a);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell b{a.x + dx, a.y + dy};
+        if (!g.in_bounds(b) || !g.blocked(b)) continue;
+        uint8_t& s = seen[size_t(b.y) * size_t(g.width()) + size_t(b.x)];
+        if (!s) {
+          s = 1;
+          todo.push_back(b);
+        }
+      }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  fuzz::Bytes in(data, size);
+  Grid grid = fuzz::small_grid(in, 16);
+  TangentGraph g = TangentGraph::build(grid, {1});
+  const int w = grid.width(), h = grid.height();
+  for (int step = 0; step < 24 && !in.empty(); ++step) {
+    const int kind = in.byte() % 6, x = in.byte() % w, y = in.byte() % h, s = 1 + in.byte() % 8;
+    std::vector<Cell> blocked, freed;
+    const auto set = [&](Cell c, bool block) {
+      if (grid.in_bounds(c) && grid.blocked(c) != block) (block ? blocked : freed).push_back(c);
+    };
+    switch (kind) {
+      case 0:
+        set({x, y}, !grid.blocked(x, y));
+        break;
+      case 1:
+      case 2:
+        for (int yy = y; yy < std::min(h, y + s); ++yy)
+          for (int xx = x; xx < std::min(w, x + s); ++xx) set({xx, yy}, kind == 1);
+        break;
+      case 3:
+        if (grid.blocked(x, y)) obstacle(grid, {x, y}, freed);
+        break;
+      case 4: {
+        const bool main = s & 1;  // which diagonal is blocked
+        set({x - 1, y - 1}, main);
+        set({x, y}, main);
+        set({x, y - 1}, !main);
+        set({x - 1, y}, !main);
+        break;
+      }
+      default: {
+        const int perimeter = 2 * (w + h);
+        for (int i = 0; i < s; ++i) {
+          const int p = (x + y * w + i) % perimeter;
+          const Cell c = p < w           ? Cell{p, 0}
+                         : p < 2 * w     ? Cell{p - w, h - 1}
+                         : p < 2 * w + h ? Cell{0, p - 2 * w}
+                                         : Cell{w - 1, p - 2 * w - h};
+          if (std::find(blocked.begin(), blocked.end(), c) == blocked.end() &&
+              std::find(freed.begin(), freed.end(), c) == freed.end())
+            set(c, !grid.blocked(c));
+        }
+        break;
+      }
+    }
+    const TangentGraph before = g;
+    TangentGraph next = update_graph(g, blocked, freed);
+    fuzz::require(graph_difference(g, before).empty(), "the update changed the old graph");
+    for (const Cell c : blocked) grid.set_blocked(c.x, c.y, true);
+    for (const Cell c : freed) grid.set_blocked(c.x, c.y, false);
+    fuzz::require(next.grid() == grid, "the updated graph's map is not the changed map");
+    const std::string diff = graph_difference(next, TangentGraph::build(grid, {1}));
+    fuzz::require(diff.empty(), "updated graph differs from a fresh build: " + diff);
+    g = std::move(next);
+  }
+  return 0;
+}

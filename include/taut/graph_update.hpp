@@ -1,0 +1,52 @@
+// taut/graph_update.hpp: the tangent graph of a changed map, derived from the graph before the
+// change (docs/dynamic.md).
+//
+// The update recomputes visibility only where a change can matter: the corners at the changed
+// areas are scanned in full, the other corners only toward an area where cells became free, and
+// the old edges through an area are re-checked. The old graph is not touched (queries on it may
+// run while an update runs); the result is a new, independent graph equal to a fresh build of the
+// changed map, array for array.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "taut/grid.hpp"
+#include "taut/tangent_graph.hpp"
+
+namespace taut {
+
+/// @brief What an update did (for the benchmark, the CLI's replay and tests).
+struct UpdateStats {
+  size_t changed_cells = 0;    ///< cells whose state changed
+  size_t areas = 0;            ///< rectangles the changed cells were grouped into
+  size_t rescanned_nodes = 0;  ///< corners at the changed areas, scanned in every direction
+  size_t cone_scans = 0;       ///< (corner, area) pairs scanned toward an area with freed cells
+  size_t checked_edges = 0;    ///< old edges through an area, re-checked or dropped
+  size_t changed_lists = 0;    ///< adjacency lists that differ from the old graph's
+};
+
+/// The graph of `graph.grid()` with the cells in `blocked` blocked and those in `freed` free.
+/// A listed cell that already has the new state is no change. Throws std::invalid_argument
+/// when a cell lies outside the map or is listed in both.
+TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> blocked,
+                          std::span<const Cell> freed, UpdateStats* stats = nullptr);
+
+/// The graph of `new_grid`, a map of the same size as graph.grid() (std::invalid_argument
+/// otherwise), from the cells in which the two differ.
+TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid,
+                          UpdateStats* stats = nullptr);
+
+/// The cells blocked in `to` but not in `from` and those free in `to` but blocked in `from`, in
+/// row-major order. Throws std::invalid_argument when the sizes differ.
+void diff_maps(const Grid& from, const Grid& to, std::vector<Cell>& blocked,
+               std::vector<Cell>& freed);
+
+/// Empty when the two graphs are equal: the same map, nodes, lists (in order), successor
+/// ranges, reverses and lengths; otherwise the first difference, in words (the update's tests,
+/// its fuzz target and `taut replay --check` compare an updated graph with a fresh build).
+std::string graph_difference(const TangentGraph& a, const TangentGraph& b);
+
+}  // namespace taut

@@ -1,0 +1,245 @@
+// test_graph_update.cpp: the incremental graph update against a fresh build after random sequences
+// of changes (single cells, blocks, whole obstacles appearing and vanishing, the map border,
+// pinches), on random and real maps; hand-made counts; the old graph left as it was; bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "reference.hpp"
+#include "taut/graph_update.hpp"
+#include "taut/io/movingai.hpp"
+#include "taut/tangent_graph.hpp"
+
+namespace taut {
+namespace {
+
+Grid load(const std::string& name) {
+  return io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + name + ".map");
+}
+
+// The cells of the 8-connected obstacle (blocked cells) containing c.
+std::vector<Cell> obstacle_at(const Grid& g, Cell c) {
+  std::vector<Cell> out, todo{c};
+  std::vector<uint8_t> seen(size_t(g.width()) * size_t(g.height()), 0);
+  seen[size_t(c.y) * size_t(g.width()) + size_t(c.x)] = 1;
+  while (!todo.empty()) {
+    const Cell a = todo.back();
+    todo.pop_back();
+    out.push_back(a);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell b{a.x + dx, a.y + dy};
+        if (!g.in_bounds(b) || !g.blocked(b)) continue;
+        uint8_t& s = seen[size_t(b.y) * size_t(g.width()) + size_t(b.x)];
+        if (!s) {
+          s = 1;
+          todo.push_back(b);
+        }
+      }
+  }
+  return out;
+}
+
+// One random change of the kinds the update must handle; fills blocked and freed.
+void random_change(const Grid& g, std::mt19937& rng, std::vector<Cell>& blocked,
+                   std::vector<Cell>& freed) {
+  blocked.clear();
+  freed.clear();
+  const int w = g.width(), h = g.height();
+  auto pick = [&](int n) { return int(rng() % unsigned(n)); };
+  auto toggle = [&](Cell c) {
+    if (!g.in_bounds(c)) return;
+    (g.blocked(c) ? freed : blocked).push_back(c);
+  };
+  switch (pick(7)) {
+    case 0:  // one cell anywhere
+      toggle({pick(w), pick(h)});
+      break;
+    case 1: {  // a block, set or cleared
+      const int bw = 1 + pick(std::min(w, 9)), bh = 1 + pick(std::min(h, 9));
+      const int x0 = pick(w - bw + 1), y0 = pick(h - bh + 1);
+      const bool block = rng() & 1;
+      for (int y = y0; y < y0 + bh; ++y)
+        for (int x = x0; x < x0 + bw; ++x)
+          if (g.blocked(x, y) != block) (block ? blocked : freed).push_back({x, y});
+      break;
+    }
+    case 2: {  // a whole obstacle vanishes (or a free cell's neighbourhood fills)
+      const Cell c{pick(w), pick(h)};
+      if (g.blocked(c)) {
+        freed = obstacle_at(g, c);
+      } else {
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Cell b{c.x + dx, c.y + dy};
+            if (g.in_bounds(b) && !g.blocked(b)) blocked.push_back(b);
+          }
+      }
+      break;
+    }
+    case 3: {  // at the border
+      const int side = pick(4);
+      const Cell c = side == 0   ? Cell{pick(w), 0}
+                     : side == 1 ? Cell{pick(w), h - 1}
+                     : side == 2 ? Cell{0, pick(h)}
+                                 : Cell{w - 1, pick(h)};
+      toggle(c);
+      if (rng() & 1) toggle({c.x + (side >= 2 ? 0 : 1), c.y + (side >= 2 ? 1 : 0)});
+      break;
+    }
+    case 4: {  // a pinch: two diagonal cells blocked, the other two free (or the reverse)
+      const int x = pick(std::max(1, w - 1)), y = pick(std::max(1, h - 1));
+      const bool main = rng() & 1;
+      const Cell a{x, y}, b{x + 1, y + 1}, c{x + 1, y}, d{x, y + 1};
+      for (const Cell e : main ? std::vector<Cell>{a, b} : std::vector<Cell>{c, d})
+        if (g.in_bounds(e) && !g.blocked(e)) blocked.push_back(e);
+      for (const Cell e : main ? std::vector<Cell>{c, d} : std::vector<Cell>{a, b})
+        if (g.in_bounds(e) && g.blocked(e)) freed.push_back(e);
+      break;
+    }
+    case 5: {  // several scattered cells at once, blocked and freed
+      for (int i = 0, k = 1 + pick(6); i < k; ++i) toggle({pick(w), pick(h)});
+      std::sort(blocked.begin(), blocked.end(), [](Cell a, Cell b) {
+        return a.y != b.y ? a.y < b.y : a.x < b.x;
+      });
+      blocked.erase(std::unique(blocked.begin(), blocked.end()), blocked.end());
+      std::sort(freed.begin(), freed.end(), [](Cell a, Cell b) {
+        return a.y != b.y ? a.y < b.y : a.x < b.x;
+      });
+      freed.erase(std::unique(freed.begin(), freed.end()), freed.end());
+      break;
+    }
+    default: {  // a thin wall with or without a gap
+      const bool vertical = rng() & 1;
+      const int len = 2 + pick(std::max(1, (vertical ? h : w) - 1));
+      const int x0 = pick(w), y0 = pick(h);
+      for (int i = 0; i < len; ++i) {
+        const Cell c = vertical ? Cell{x0, y0 + i} : Cell{x0 + i, y0};
+        if (g.in_bounds(c) && !g.blocked(c) && i != len / 2) blocked.push_back(c);
+      }
+      break;
+    }
+  }
+}
+
+void expect_equal(const TangentGraph& updated, const Grid& grid, const std::string& what) {
+  const TangentGraph fresh = TangentGraph::build(grid, {1});
+  const std::string diff = graph_difference(updated, fresh);
+  ASSERT_TRUE(diff.empty()) << what << ": " << diff;
+}
+
+TEST(GraphUpdate, SingleCellInAnEmptyMap) {
+  const TangentGraph empty = TangentGraph::build(test::grid_from_rows({"...", "...", "..."}));
+  EXPECT_EQ(empty.node_count(), 0u);
+  const std::vector<Cell> cell{{1, 1}};
+  const TangentGraph one = update_graph(empty, cell, {});
+  // The cell's four corners, joined by its four sides (the diagonals cross the cell).
+  EXPECT_EQ(one.node_count(), 4u);
+  EXPECT_EQ(one.edge_count(), 4u);
+  expect_equal(one, one.grid(), "one cell blocked");
+  const TangentGraph back = update_graph(one, {}, cell);
+  EXPECT_EQ(back.node_count(), 0u);
+  expect_equal(back, back.grid(), "freed again");
+}
+
+TEST(GraphUpdate, HoleInAWallOpensEdgesThroughIt) {
+  // A wall with one gap: freeing a second gap cell far from every corner of the wall's ends
+  // opens edges between corners on both sides that pass through the new gap.
+  const Grid g = test::grid_from_rows({"..........",
+                                       "..@....@..",
+                                       "..........",
+                                       "@@@@@.@@@@",
+                                       "..........",
+                                       "...@...@..",
+                                       ".........."});
+  const TangentGraph before = TangentGraph::build(g);
+  UpdateStats stats;
+  const std::vector<Cell> hole{{3, 3}};
+  const TangentGraph after = update_graph(before, {}, hole, &stats);
+  expect_equal(after, after.grid(), "a second gap");
+  EXPECT_EQ(stats.changed_cells, 1u);
+  EXPECT_GT(stats.cone_scans, 0u);
+  EXPECT_GT(after.edge_count(), before.edge_count());
+}
+
+TEST(GraphUpdate, OldGraphIsLeftAsItWas) {
+  const Grid g = test::random_grid(30, 20, 0.2, 7);
+  const TangentGraph before = TangentGraph::build(g);
+  const TangentGraph copy = before;
+  std::vector<Cell> blocked;
+  for (int y = 5; y < 12; ++y)
+    for (int x = 8; x < 15; ++x)
+      if (!g.blocked(x, y)) blocked.push_back({x, y});
+  const TangentGraph after = update_graph(before, blocked, {});
+  EXPECT_TRUE(graph_difference(before, copy).empty());
+  EXPECT_EQ(before.grid(), g);
+  EXPECT_NE(after.grid(), g);
+  expect_equal(after, after.grid(), "block");
+}
+
+TEST(GraphUpdate, RandomSequencesEqualAFreshBuild) {
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    std::mt19937 rng(seed);
+    const int w = 4 + int(rng() % 30), h = 4 + int(rng() % 24);
+    const double density = 0.05 + 0.05 * double(rng() % 7);
+    TangentGraph g = TangentGraph::build(test::random_grid(w, h, density, seed));
+    std::vector<Cell> blocked, freed;
+    for (int step = 0; step < 40; ++step) {
+      random_change(g.grid(), rng, blocked, freed);
+      g = update_graph(g, blocked, freed);
+      expect_equal(g, g.grid(), "seed " + std::to_string(seed) + " step " + std::to_string(step));
+      if (HasFatalFailure()) return;
+    }
+  }
+}
+
+TEST(GraphUpdate, RealMapBlocksAppearAndVanish) {
+  const TangentGraph base = TangentGraph::build(load("Berlin_1_256"));
+  std::mt19937 rng(42);
+  TangentGraph g = base;
+  for (int step = 0; step < 12; ++step) {
+    const int side = std::array{1, 8, 16, 40}[size_t(step % 4)];
+    const int x0 = int(rng() % unsigned(256 - side)), y0 = int(rng() % unsigned(256 - side));
+    std::vector<Cell> blocked, freed;
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = x0; x < x0 + side; ++x) (g.grid().blocked(x, y) ? freed : blocked).push_back({x, y});
+    const TangentGraph next = update_graph(g, blocked, freed);
+    expect_equal(next, next.grid(), "step " + std::to_string(step));
+    if (HasFatalFailure()) return;
+    // And back: the map and the graph as before the change.
+    const TangentGraph back = update_graph(next, freed, blocked);
+    EXPECT_TRUE(graph_difference(back, g).empty()) << "undo of step " << step;
+    g = next;
+  }
+  // To the original map by diffing.
+  const TangentGraph restored = update_graph(g, base.grid());
+  EXPECT_TRUE(graph_difference(restored, base).empty());
+}
+
+TEST(GraphUpdate, DiffMaps) {
+  const Grid a = test::grid_from_rows({"..@.", "....", "@..."});
+  const Grid b = test::grid_from_rows({"....", ".@..", "@..@"});
+  std::vector<Cell> blocked, freed;
+  diff_maps(a, b, blocked, freed);
+  EXPECT_EQ(blocked, (std::vector<Cell>{{1, 1}, {3, 2}}));
+  EXPECT_EQ(freed, (std::vector<Cell>{{2, 0}}));
+  EXPECT_THROW(diff_maps(a, test::grid_from_rows({"...", "..."}), blocked, freed),
+               std::invalid_argument);
+}
+
+TEST(GraphUpdate, BadCellsAreRefused) {
+  const TangentGraph g = TangentGraph::build(test::grid_from_rows({"...", ".@.", "..."}));
+  const std::vector<Cell> outside{{3, 0}}, negative{{0, -1}}, both{{0, 0}};
+  EXPECT_THROW(update_graph(g, outside, {}), std::invalid_argument);
+  EXPECT_THROW(update_graph(g, {}, negative), std::invalid_argument);
+  EXPECT_THROW(update_graph(g, both, both), std::invalid_argument);
+  // No change at all: the same graph.
+  const std::vector<Cell> already{{1, 1}};
+  UpdateStats stats;
+  EXPECT_TRUE(graph_difference(update_graph(g, already, {}, &stats), g).empty());
+  EXPECT_EQ(stats.changed_cells, 0u);
+}
+
+}  // namespace
+}  // namespace taut
