@@ -1,7 +1,9 @@
 // bench_update.cpp: the incremental graph update (graph_update.hpp) against a rebuild in the same
 // run. Blocks of 1, 8x8, 16x16 and 64x64 cells at random free places (a free top-left cell; the
 // block's free cells become blocked) on London_2_512 and London_2_1024, cycling through 16
-// places; "free" undoes each block on the graph that has it. Quote medians:
+// places; "free" undoes each block on the graph that has it. "reuse" makes each result in the
+// memory of the one before (update_graph's spare, as a replanning loop would), "fresh" in new
+// memory (its page faults included). Quote medians:
 //   bench_update --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -53,7 +55,7 @@ Fixture& fixture(const std::string& name) {
   return *f;
 }
 
-void BM_Update(benchmark::State& state, std::string name, int side, bool undo) {
+void BM_Update(benchmark::State& state, std::string name, int side, bool undo, bool reuse) {
   Fixture& f = fixture(name);
   const auto& places = f.blocks[side];
   auto& blocked = f.blocked[side];
@@ -61,12 +63,14 @@ void BM_Update(benchmark::State& state, std::string name, int side, bool undo) {
     for (const auto& cells : places) blocked.push_back(taut::update_graph(f.graph, cells, {}));
   size_t i = 0;
   taut::UpdateStats stats, total;
+  taut::TangentGraph spare;  // with `reuse`: the previous result, as a replanning loop has one
   for (auto _ : state) {
     const size_t p = i++ % places.size();
-    const taut::TangentGraph g =
-        undo ? taut::update_graph(blocked[p], {}, places[p], &stats)
-             : taut::update_graph(f.graph, places[p], {}, &stats);
+    taut::TangentGraph* s = reuse ? &spare : nullptr;
+    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], &stats, s)
+                                : taut::update_graph(f.graph, places[p], {}, &stats, s);
     benchmark::DoNotOptimize(g.edge_count());
+    if (reuse) spare = std::move(g);
     total.rescanned_nodes += stats.rescanned_nodes;
     total.cone_scans += stats.cone_scans;
     total.changed_lists += stats.changed_lists;
@@ -96,11 +100,13 @@ int register_all() {
           ->Unit(benchmark::kMillisecond);
     for (const int side : {1, 8, 16, 64})
       for (const bool undo : {false, true})
-        benchmark::RegisterBenchmark((std::string("update/") + m + "/" + std::to_string(side) +
-                                      "x" + std::to_string(side) + (undo ? "/free" : "/block"))
-                                         .c_str(),
-                                     BM_Update, m, side, undo)
-            ->Unit(benchmark::kMillisecond);
+        for (const bool reuse : {true, false})
+          benchmark::RegisterBenchmark(
+              (std::string("update/") + m + "/" + std::to_string(side) + "x" +
+               std::to_string(side) + (undo ? "/free" : "/block") + (reuse ? "/reuse" : "/fresh"))
+                  .c_str(),
+              BM_Update, m, side, undo, reuse)
+              ->Unit(benchmark::kMillisecond);
   }
   return 0;
 }

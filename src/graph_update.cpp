@@ -93,21 +93,82 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
 
 }  // namespace
 
-// Assembles the updated graph; a friend of TangentGraph.
+// Assembles the updated graph; a friend of TangentGraph and of the classes of its geometry.
 class GraphUpdater {
  public:
   static TangentGraph run(const TangentGraph& old, const Grid& grid,
-                          const std::vector<std::pair<Cell, bool>>& changes, UpdateStats& stats);
+                          const std::vector<std::pair<Cell, bool>>& changes, UpdateStats& stats,
+                          TangentGraph* spare);
+  // The planes of the changed map: the old graph's copied (into g's memory when it has some)
+  // and the bits at the changed cells and their vertices set anew.
+  static void patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
+                             const std::vector<std::pair<Cell, bool>>& changes);
+  static std::string geometry_difference(const TangentGraph& a, const TangentGraph& b);
 };
+
+void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
+                                  const std::vector<std::pair<Cell, bool>>& changes) {
+  g.grid_ = grid;
+  g.los_ = old.los_;
+  g.scanner_ = old.scanner_;
+  const int w = grid.width(), h = grid.height();
+  LineOfSight& los = g.los_;
+  auto& frames = g.scanner_.frames_;
+  for (const auto& [c, freed] : changes) {
+    const bool blocked = !freed;
+    los.cells_.set(c.x, c.y, blocked);
+    los.cells_t_.set(c.y, c.x, blocked);
+    for (int k = 0; k < 4; ++k)
+      frames[k].cells.set(k & 1 ? w - 1 - c.x : c.x, k & 2 ? h - 1 - c.y : c.y, blocked);
+  }
+  for (const auto& [c, freed] : changes)
+    for (int vy = c.y; vy <= c.y + 1; ++vy)
+      for (int vx = c.x; vx <= c.x + 1; ++vx) {
+        const bool blocked = grid.is_blocked_vertex(vx, vy), corner = grid.is_convex_corner(vx, vy);
+        los.vertices_.set(vx, vy, blocked);
+        los.vertices_t_.set(vy, vx, blocked);
+        for (int k = 0; k < 4; ++k) {
+          const int mx = k & 1 ? w - vx : vx, my = k & 2 ? h - vy : vy;
+          frames[k].vertices.set(mx, my, blocked);
+          frames[k].corners.set(mx, my, corner);
+        }
+      }
+  g.regions_.assign(grid);
+  g.index_corners();
+}
+
+std::string GraphUpdater::geometry_difference(const TangentGraph& a, const TangentGraph& b) {
+  if (!(a.grid_ == b.grid_)) return "the maps differ";
+  if (!(a.los_.cells_ == b.los_.cells_) || !(a.los_.cells_t_ == b.los_.cells_t_) ||
+      !(a.los_.vertices_ == b.los_.vertices_) || !(a.los_.vertices_t_ == b.los_.vertices_t_))
+    return "the line-of-sight planes differ";
+  for (int k = 0; k < 4; ++k) {
+    const auto &fa = a.scanner_.frames_[k], &fb = b.scanner_.frames_[k];
+    if (!(fa.cells == fb.cells) || !(fa.vertices == fb.vertices) || !(fa.corners == fb.corners))
+      return "the scanner's planes differ (frame " + std::to_string(k) + ")";
+  }
+  if (a.word_prefix_ != b.word_prefix_) return "the node lookups differ";
+  if (a.regions_.count() != b.regions_.count()) return "the region counts differ";
+  for (int y = 0; y < a.grid_.height(); ++y)
+    for (int x = 0; x < a.grid_.width(); ++x)
+      if (a.regions_.label({x, y}) != b.regions_.label({x, y}))
+        return "the region of cell (" + std::to_string(x) + ", " + std::to_string(y) +
+               ") differs";
+  return {};
+}
 
 TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                                const std::vector<std::pair<Cell, bool>>& changes,
-                               UpdateStats& stats) {
+                               UpdateStats& stats, TangentGraph* spare) {
   const std::vector<Area> areas = group_changes(changes);
   stats.changed_cells = changes.size();
   stats.areas = areas.size();
   TangentGraph g;
-  g.init_geometry(grid);
+  if (spare) {  // its memory, for arrays of about the same sizes (no fresh pages)
+    g = std::move(*spare);
+    *spare = TangentGraph();
+  }
+  patch_geometry(g, old, grid, changes);
   const auto in_area = [&](int vx, int vy) {
     for (const Area& a : areas)
       if (a.has_vertex(vx, vy)) return true;
@@ -127,6 +188,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::vector<NodeId> to_new(n0, kNone);
   std::vector<NodeId> to_old;  // per new node, or kNone
   std::vector<uint8_t> at_area;  // per new node: one of the fresh corners
+  g.nodes_.clear();
   g.nodes_.reserve(n0 + fresh.size());
   to_old.reserve(n0 + fresh.size());
   at_area.reserve(n0 + fresh.size());
@@ -169,34 +231,76 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::vector<uint8_t> touched(n, 0);  // a list that may have changed
   // Old edges through an area between corners away from the areas: dropped when the area has
   // freed cells (the cone scans below find them again if they are still edges), else kept when
-  // still legal (blocking cells adds no legal segment and leaves the ends' quadrants).
+  // still legal (blocking cells adds no legal segment and leaves the ends' quadrants). Edges to
+  // an old corner at an area are left to the scans from the area corners. Only the edges in the
+  // cone from u toward the area are looked at: a contiguous (circular) part of u's list.
+  const auto check = [&](size_t u, EdgeId e) {
+    const NodeId v = old.targets_[e];
+    const NodeId nu = to_new[u], nv = to_new[v];
+    if (nv == kNone || at_area[nv]) {
+      touched[nu] = 1;
+      return;
+    }
+    if (v < u) return;  // found from v too
+    const Point pu = old.nodes_[u].point(), pv = old.nodes_[v].point();
+    bool through = false, through_freed = false;
+    for (const Area& a : areas)
+      if (a.touches(pu, pv)) {
+        through = true;
+        through_freed = through_freed || a.freed;
+      }
+    if (!through) return;
+    ++stats.checked_edges;
+    if (through_freed || !g.los_.legal(pu, pv)) {
+      removed.push_back({nu, nv});
+      removed.push_back({nv, nu});
+      touched[nu] = touched[nv] = 1;
+    }
+  };
   for (size_t u = 0; u < n0; ++u) {
     const NodeId nu = to_new[u];
-    const bool u_area = nu == kNone || at_area[nu];
+    if (nu == kNone || at_area[nu]) continue;
     const Point pu = old.nodes_[u].point();
-    for (EdgeId e = old.offsets_[u]; e < old.offsets_[u + 1]; ++e) {
-      const NodeId v = old.targets_[e];
-      if (v < u) continue;
-      const NodeId nv = to_new[v];
-      const bool v_area = nv == kNone || at_area[nv];
-      if (u_area || v_area) {  // the scans from the area corners decide
-        if (!u_area) touched[nu] = 1;
-        if (!v_area) touched[nv] = 1;
-        continue;
+    const AngleLess order{-old.nodes_[u].quadrant.dir()};
+    const EdgeId b0 = old.offsets_[u], b1 = old.offsets_[u + 1];
+    const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
+      EdgeId lo = b0, hi = b1;
+      while (lo < hi) {
+        const EdgeId m = lo + (hi - lo) / 2;
+        if (order(old.nodes_[old.targets_[m]].point() - pu, d))
+          lo = m + 1;
+        else
+          hi = m;
       }
-      const Point pv = old.nodes_[v].point();
-      bool through = false, through_freed = false;
-      for (const Area& a : areas)
-        if (a.touches(pu, pv)) {
-          through = true;
-          through_freed = through_freed || a.freed;
-        }
-      if (!through) continue;
-      ++stats.checked_edges;
-      if (through_freed || !g.los_.legal(pu, pv)) {
-        removed.push_back({nu, nv});
-        removed.push_back({nv, nu});
-        touched[nu] = touched[nv] = 1;
+      return lo;
+    };
+    const auto first_after = [&](Point d) {  // first edge whose angle is above d's
+      EdgeId lo = b0, hi = b1;
+      while (lo < hi) {
+        const EdgeId m = lo + (hi - lo) / 2;
+        if (!order(d, old.nodes_[old.targets_[m]].point() - pu))
+          lo = m + 1;
+        else
+          hi = m;
+      }
+      return lo;
+    };
+    for (const Area& a : areas) {
+      // u lies outside the closed rectangle, so its directions span less than 180 degrees:
+      // from the corner with every other one counter-clockwise of it to the opposite extreme.
+      const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
+                          Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
+      Point lo = c[0], hi = c[0];
+      for (const Point& d : c) {
+        if (cross(lo, d) < 0) lo = d;
+        if (cross(hi, d) > 0) hi = d;
+      }
+      const EdgeId from = first_not_before(lo), to = first_after(hi);
+      if (order(hi, lo)) {  // the cone wraps past the list's start
+        for (EdgeId e = from; e < b1; ++e) check(u, e);
+        for (EdgeId e = b0; e < to; ++e) check(u, e);
+      } else {
+        for (EdgeId e = from; e < to; ++e) check(u, e);
       }
     }
   }
@@ -274,50 +378,48 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // ---- the new lists of the touched nodes; unchanged ones are not "changed" ----
   std::sort(removed.begin(), removed.end());
   std::sort(added.begin(), added.end());
-  std::vector<uint8_t> changed(n, 0);
-  std::vector<std::vector<NodeId>> lists(n);  // only for changed nodes
-  std::vector<NodeId> ids;
+  // Changed lists: list_of[u] indexes `lists` (kNone: unchanged), whose (begin, end) index `flat`.
+  std::vector<uint32_t> list_of(n, kNone);
+  std::vector<std::pair<uint32_t, uint32_t>> lists;
+  std::vector<NodeId> flat, ids;
+  const auto changed = [&](NodeId u) { return list_of[u] != kNone; };
+  std::vector<NodeId> extra;
   for (NodeId u = 0; u < n; ++u) {
     if (!touched[u]) continue;
-    ids.clear();
+    // The old list (in angular order) without the edges removed or to area corners, merged with
+    // the edges added (in that order too: an added edge is never in the rest of the old list).
     const NodeId ou = to_old[u];
+    const Point pu = g.nodes_[u].point();
+    const AngleLess order{-g.nodes_[u].quadrant.dir()};
+    const auto before = [&](NodeId a, NodeId b) {
+      return order.list_less(g.nodes_[a].point() - pu, g.nodes_[b].point() - pu);
+    };
+    const auto rb = std::lower_bound(removed.begin(), removed.end(), std::pair{u, NodeId{0}});
+    const auto re = std::lower_bound(rb, removed.end(), std::pair{u + 1, NodeId{0}});
+    extra.clear();
+    for (auto it = std::lower_bound(added.begin(), added.end(), std::pair{u, NodeId{0}});
+         it != added.end() && it->first == u; ++it)
+      if (extra.empty() || extra.back() != it->second) extra.push_back(it->second);
+    std::sort(extra.begin(), extra.end(), before);
+    ids.clear();
+    size_t x = 0;
     if (ou != kNone && !at_area[u])
       for (EdgeId e = old.offsets_[ou]; e < old.offsets_[ou + 1]; ++e) {
         const NodeId v = to_new[old.targets_[e]];
-        if (v != kNone && !at_area[v]) ids.push_back(v);
+        if (v == kNone || at_area[v]) continue;
+        if (rb != re && std::binary_search(rb, re, std::pair{u, v})) continue;
+        while (x < extra.size() && before(extra[x], v)) ids.push_back(extra[x++]);
+        ids.push_back(v);
       }
-    std::sort(ids.begin(), ids.end());
-    const auto rb = std::lower_bound(removed.begin(), removed.end(), std::pair{u, NodeId{0}});
-    auto re = rb;
-    while (re != removed.end() && re->first == u) ++re;
-    if (rb != re) {
-      std::vector<NodeId> rest;
-      rest.reserve(ids.size());
-      auto r = rb;
-      for (NodeId v : ids) {
-        while (r != re && r->second < v) ++r;
-        if (r != re && r->second == v) continue;
-        rest.push_back(v);
-      }
-      ids.swap(rest);
-    }
-    for (auto it = std::lower_bound(added.begin(), added.end(), std::pair{u, NodeId{0}});
-         it != added.end() && it->first == u; ++it)
-      ids.push_back(it->second);
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    const Point pu = g.nodes_[u].point();
-    const AngleLess order{-g.nodes_[u].quadrant.dir()};
-    std::sort(ids.begin(), ids.end(), [&](NodeId a, NodeId b) {
-      return order.list_less(g.nodes_[a].point() - pu, g.nodes_[b].point() - pu);
-    });
+    while (x < extra.size()) ids.push_back(extra[x++]);
     bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
                 old.offsets_[ou + 1] - old.offsets_[ou] == ids.size();
     for (size_t i = 0; same && i < ids.size(); ++i)
       same = to_new[old.targets_[old.offsets_[ou] + i]] == ids[i];
     if (same) continue;
-    changed[u] = 1;
-    lists[u] = ids;
+    list_of[u] = uint32_t(lists.size());
+    lists.push_back({uint32_t(flat.size()), uint32_t(flat.size() + ids.size())});
+    flat.insert(flat.end(), ids.begin(), ids.end());
     ++stats.changed_lists;
   }
 
@@ -325,7 +427,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // by their list's move), changed ones written and their edges' ranges derived ----
   g.offsets_.assign(n + 1, 0);
   for (NodeId u = 0; u < n; ++u) {
-    const uint64_t deg = changed[u] ? lists[u].size()
+    const uint64_t deg = changed(u) ? uint64_t{lists[list_of[u]].second - lists[list_of[u]].first}
                                     : uint64_t{old.offsets_[to_old[u] + 1] - old.offsets_[to_old[u]]};
     const uint64_t end = uint64_t{g.offsets_[u]} + deg;
     if (end > std::numeric_limits<EdgeId>::max())
@@ -340,12 +442,13 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // How far node v's list moved (new start minus old start), for unchanged lists.
   std::vector<int64_t> shift(n, 0);
   for (NodeId v = 0; v < n; ++v)
-    if (!changed[v]) shift[v] = int64_t{g.offsets_[v]} - int64_t{old.offsets_[to_old[v]]};
+    if (!changed(v)) shift[v] = int64_t{g.offsets_[v]} - int64_t{old.offsets_[to_old[v]]};
   for (NodeId u = 0; u < n; ++u) {
     EdgeId e = g.offsets_[u];
-    if (changed[u]) {
+    if (changed(u)) {
       const Point pu = g.nodes_[u].point();
-      for (NodeId v : lists[u]) {
+      for (uint32_t i = lists[list_of[u]].first; i < lists[list_of[u]].second; ++i) {
+        const NodeId v = flat[i];
         g.targets_[e] = v;
         const Point d = g.nodes_[v].point() - pu;
         g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
@@ -358,7 +461,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       const NodeId v = to_new[old.targets_[oe]];
       g.targets_[e] = v;
       g.lengths_[e] = old.lengths_[oe];
-      if (changed[v]) continue;  // set from v's side below
+      if (changed(v)) continue;  // set from v's side below
       const int64_t s = shift[v];
       g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{oe}]} + s);
       g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{oe} + 1]} + s);
@@ -368,10 +471,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Every edge at a changed list, both directions: its reverse found in the other end's list
   // by the lists' angular order, its successor range from the new lists.
   for (NodeId v = 0; v < n; ++v) {
-    if (!changed[v]) continue;
+    if (!changed(v)) continue;
     const Point pv = g.nodes_[v].point();
     for (EdgeId e = g.offsets_[v]; e < g.offsets_[v + 1]; ++e) {
       const NodeId u = g.targets_[e];
+      if (changed(u) && u < v) continue;  // done from u's list
       const Point pu = g.nodes_[u].point(), d = pv - pu;
       const AngleLess order{-g.nodes_[u].quadrant.dir()};
       EdgeId lo = g.offsets_[u], hi = g.offsets_[u + 1];
@@ -389,9 +493,16 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       const auto [b, en] = g.taut_range(pu, v);
       g.succ_[2 * size_t{lo}] = b;
       g.succ_[2 * size_t{lo} + 1] = en;
-      const auto [b2, en2] = g.taut_range(pv, u);
-      g.succ_[2 * size_t{e}] = b2;
-      g.succ_[2 * size_t{e} + 1] = en2;
+      if (changed(u)) {
+        const auto [b2, en2] = g.taut_range(pv, u);
+        g.succ_[2 * size_t{e}] = b2;
+        g.succ_[2 * size_t{e} + 1] = en2;
+      } else {
+        // u's list is the old one moved: v -> u was an edge, its range in that list is moved.
+        const EdgeId r = old.reverse_[EdgeId(int64_t{lo} - shift[u])];
+        g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{r}]} + shift[u]);
+        g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{r} + 1]} + shift[u]);
+      }
     }
   }
   return g;
@@ -421,7 +532,7 @@ void diff_maps(const Grid& from, const Grid& to, std::vector<Cell>& blocked,
 }
 
 TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> blocked,
-                          std::span<const Cell> freed, UpdateStats* stats) {
+                          std::span<const Cell> freed, UpdateStats* stats, TangentGraph* spare) {
   const Grid& old = graph.grid();
   Grid grid = old;
   std::vector<std::pair<Cell, bool>> changes;  // (cell, freed)
@@ -455,11 +566,12 @@ TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> block
   UpdateStats& s = stats ? *stats : local;
   s = {};
   if (changes.empty()) return graph;
-  return GraphUpdater::run(graph, grid, changes, s);
+  return GraphUpdater::run(graph, grid, changes, s, spare);
 }
 
 std::string graph_difference(const TangentGraph& a, const TangentGraph& b) {
-  if (!(a.grid() == b.grid())) return "the maps differ";
+  if (std::string geometry = GraphUpdater::geometry_difference(a, b); !geometry.empty())
+    return geometry;
   if (a.node_count() != b.node_count())
     return std::to_string(a.node_count()) + " nodes against " + std::to_string(b.node_count());
   const auto at = [&](NodeId u) {
@@ -489,10 +601,11 @@ std::string graph_difference(const TangentGraph& a, const TangentGraph& b) {
   return {};
 }
 
-TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid, UpdateStats* stats) {
+TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid, UpdateStats* stats,
+                          TangentGraph* spare) {
   std::vector<Cell> blocked, freed;
   diff_maps(graph.grid(), new_grid, blocked, freed);
-  return update_graph(graph, blocked, freed, stats);
+  return update_graph(graph, blocked, freed, stats, spare);
 }
 
 }  // namespace taut

@@ -249,7 +249,11 @@ BitPlane Grid::blocked_vertex_plane() const {
   return out;
 }
 
-Regions::Regions(const Grid& grid) : width_(grid.width()), height_(grid.height()) {
+void Regions::assign(const Grid& grid) {
+  width_ = grid.width();
+  height_ = grid.height();
+  count_ = 0;
+  runs_.clear();
   const BitPlane& cells = grid.cells();
   std::vector<int32_t> parent;
   auto find = [&parent](int32_t a) {

@@ -65,6 +65,10 @@ void TangentGraph::init_geometry(const Grid& grid) {
   los_ = LineOfSight(grid_);
   scanner_ = VisibilityScanner(grid_, los_);
   regions_ = Regions(grid_);
+  index_corners();
+}
+
+void TangentGraph::index_corners() {
   const BitPlane& corners = scanner_.corners();
   const size_t words = corners.stride() * (static_cast<size_t>(corners.height()) + 2);
   word_prefix_.assign(words, 0);

@@ -111,6 +111,7 @@ class LineOfSight {
   const BitPlane& blocked_vertices() const { return vertices_; }
 
  private:
+  friend class GraphUpdater;  // patches the planes of an updated map (graph_update.hpp)
   BitPlane cells_, cells_t_;
   BitPlane vertices_, vertices_t_;
 };

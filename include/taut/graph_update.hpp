@@ -31,13 +31,19 @@ struct UpdateStats {
 /// The graph of `graph.grid()` with the cells in `blocked` blocked and those in `freed` free.
 /// A listed cell that already has the new state is no change. Throws std::invalid_argument
 /// when a cell lies outside the map or is listed in both.
+///
+/// `spare`, when given, is a graph nobody uses any more (no query runs on it, as the graph
+/// before the previous update in a replanning loop): the result is made in its memory and
+/// *spare is left empty. Fresh memory costs page faults, which on the 2-core VM of the README's
+/// figures cost far more than the update itself (docs/dynamic.md).
 TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> blocked,
-                          std::span<const Cell> freed, UpdateStats* stats = nullptr);
+                          std::span<const Cell> freed, UpdateStats* stats = nullptr,
+                          TangentGraph* spare = nullptr);
 
 /// The graph of `new_grid`, a map of the same size as graph.grid() (std::invalid_argument
 /// otherwise), from the cells in which the two differ.
 TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid,
-                          UpdateStats* stats = nullptr);
+                          UpdateStats* stats = nullptr, TangentGraph* spare = nullptr);
 
 /// The cells blocked in `to` but not in `from` and those free in `to` but blocked in `from`, in
 /// row-major order. Throws std::invalid_argument when the sizes differ.

@@ -132,7 +132,9 @@ class Grid {
 class Regions {
  public:
   Regions() = default;
-  explicit Regions(const Grid& grid);
+  explicit Regions(const Grid& grid) { assign(grid); }
+  /// The regions of `grid`, reusing this object's memory (the graph update).
+  void assign(const Grid& grid);
   /// Region label of a free cell, or -1 for a blocked or outside cell.
   int32_t label(Cell c) const;
   int32_t count() const { return count_; }

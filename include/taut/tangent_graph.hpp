@@ -137,6 +137,8 @@ class TangentGraph {
   // Sets the grid and everything derived from its cells alone: predicates, scanner, regions,
   // the node lookup.
   void init_geometry(const Grid& grid);
+  // Derives the node lookup (word_prefix_) from the scanner's corner plane.
+  void index_corners();
   // Sorts the lists, derives lengths, successor ranges and reverses (with `paired`, reverse_
   // already holds each edge's reverse before the sort, as the builder made them).
   void finish(unsigned threads, bool paired = false);

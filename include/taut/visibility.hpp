@@ -72,6 +72,7 @@ class VisibilityScanner {
   }
 
  private:
+  friend class GraphUpdater;  // patches the planes of an updated map (graph_update.hpp)
   struct Frame {
     BitPlane cells, vertices, corners;
   };
