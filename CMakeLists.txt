@@ -73,6 +73,7 @@ add_library(taut
   src/io/map_loader.cpp
   src/io/json.cpp
   src/io/svg.cpp
+  src/io/replay.cpp
 )
 add_library(taut::taut ALIAS taut)
 target_include_directories(taut PUBLIC

@@ -19,10 +19,12 @@
 #include <vector>
 
 #include "taut/errors.hpp"
+#include "taut/graph_update.hpp"
 #include "taut/io/graph_file.hpp"
 #include "taut/io/json.hpp"
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
+#include "taut/io/replay.hpp"
 #include "taut/io/svg.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
@@ -870,6 +872,104 @@ int run_serve(const ServeCommand& c) {
                          {map.path, map.frame, g.ms});
 }
 
+// ---- taut replay: timed map changes and queries (docs/dynamic.md) ----
+
+struct ReplayCommand {
+  MapArgs map;
+  GraphArgs graph;
+  std::string changes;
+  std::string output = "-";
+  std::string save;
+  bool check = false;
+  bool no_timing = false;
+};
+
+void add_replay_command(CLI::App& app, ReplayCommand& c) {
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Apply a file of timed map changes to the graph and answer its queries");
+  take_last(cmd);
+  add_map_options(*cmd, c.map);
+  cmd->add_option("changes", c.changes, "The replay file (docs/dynamic.md)")
+      ->required()
+      ->type_name("CHANGES");
+  add_graph_options(*cmd, c.graph);
+  cmd->add_option("-o,--output", c.output, "Write the TSV rows here (default -: stdout)")
+      ->type_name("FILE");
+  cmd->add_option("--save-graph", c.save,
+                  "After the last step, write the updated graph file (valid for the changed map)")
+      ->type_name("FILE");
+  cmd->add_flag("--check", c.check,
+                "After every change, compare the updated graph with a fresh build (slow); a "
+                "difference is exit 1");
+  cmd->add_flag("--no-timing", c.no_timing, "Write 0 for the times (reproducible output)");
+}
+
+int run_replay(const ReplayCommand& c) {
+  if (!c.save.empty()) io::graph_write_target(c.save);
+  const io::LoadedMap map = load_map(c.map);
+  const std::vector<io::ReplayStep> steps =
+      io::read_replay(c.changes, map.grid.width(), map.grid.height());
+  ObtainedGraph obtained = obtain_graph(map.grid, c.graph, map.path);
+  TangentGraph graph = std::move(obtained.graph), spare;
+  std::ofstream file;
+  if (c.output != "-") {
+    file.open(c.output, std::ios::binary | std::ios::trunc);
+    if (!file) throw InputError(c.output, 0, "cannot write the TSV file");
+  }
+  std::ostream& out = c.output == "-" ? std::cout : file;
+  const auto ms = [&](double v) { return format("%.3f", c.no_timing ? 0.0 : v); };
+  out << "step\tline\ttime\tkind\tcells\tupdate_ms\tnodes\tedges\tstatus\tpaths\tshortest"
+         "\tquery_ms\n";
+  Workspace workspace;
+  int exit_code = kOk;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const io::ReplayStep& s = steps[i];
+    out << i << "\t" << s.line << "\t" << format("%g", s.time) << "\t";
+    if (s.kind != io::ReplayStep::Kind::query) {
+      const bool block = s.kind == io::ReplayStep::Kind::block;
+      const std::span<const Cell> none;
+      UpdateStats stats;
+      const auto t0 = Clock::now();
+      TangentGraph next = update_graph(graph, block ? s.cells : none, block ? none : s.cells,
+                                       &stats, &spare);
+      const double update_ms = ms_since(t0);
+      spare = std::move(graph);  // nothing runs on it any more: the next update's memory
+      graph = std::move(next);
+      out << (block ? "block" : "free") << "\t" << stats.changed_cells << "\t" << ms(update_ms)
+          << "\t" << graph.node_count() << "\t" << graph.edge_count() << "\t\t\t\t\n";
+      if (c.check) {
+        const std::string diff =
+            graph_difference(graph, build_graph(graph.grid(), c.graph, map.path));
+        if (!diff.empty()) {
+          std::cerr << "taut: " << c.changes << ":" << s.line
+                    << ": the updated graph differs from a fresh build: " << diff << "\n";
+          exit_code = kNoPath;
+        }
+      }
+      continue;
+    }
+    out << "query\t\t\t" << graph.node_count() << "\t" << graph.edge_count() << "\t";
+    if (graph.grid().blocked(s.start) || graph.grid().blocked(s.goal)) {
+      out << (graph.grid().blocked(s.start) ? "start_blocked" : "goal_blocked") << "\t0\t\t"
+          << ms(0) << "\n";
+      continue;
+    }
+    QueryOptions options;
+    options.k = s.k;
+    const auto t0 = Clock::now();
+    const QueryResult r = find_paths(graph, s.start, s.goal, options, workspace);
+    const double query_ms = ms_since(t0);
+    out << (r.reachable ? std::string(to_string(r.status)) : std::string("unreachable")) << "\t"
+        << r.paths.size() << "\t"
+        << (r.paths.empty() ? std::string() : format("%.6f", r.paths[0].length)) << "\t"
+        << ms(query_ms) << "\n";
+  }
+  out.flush();
+  if (!out) throw InputError(c.output == "-" ? "stdout" : c.output, 0, "write failed");
+  if (!c.save.empty()) io::save_graph(graph, c.save);
+  return exit_code;
+}
+
 // CLI11's messages can span lines; the house rule is one line on stderr.
 std::string one_line(std::string s) {
   for (char& ch : s)
@@ -895,6 +995,8 @@ int main(int argc, char** argv) {
   add_check_command(app, check);
   ServeCommand serve;
   add_serve_command(app, serve);
+  ReplayCommand replay;
+  add_replay_command(app, replay);
 
   // CLI11 would only say that a subcommand is required; name the word it did not know.
   if (argc > 1 && argv[1][0] != '-') {
@@ -925,6 +1027,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("paths")) return run_paths(paths);
     if (app.got_subcommand("check")) return run_check(check);
     if (app.got_subcommand("serve")) return run_serve(serve);
+    if (app.got_subcommand("replay")) return run_replay(replay);
   } catch (const UsageError& e) {
     std::cerr << "taut: " << one_line(e.what()) << "\n";
     return kUsage;
