@@ -100,14 +100,14 @@ endif()
 # The taut program itself, one ctest entry per group of cases (tests/test_cli.py).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  foreach(group IN ITEMS Basics Graph Cache Paths Batch Check Constraints Ros)
+  foreach(group IN ITEMS Basics Graph Cache Paths Batch Check Constraints Ros Replay)
     add_test(NAME cli_${group}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                      $<TARGET_FILE:taut_cli> ${PROJECT_SOURCE_DIR} ${group})
     set_tests_properties(cli_${group} PROPERTIES TIMEOUT 600)
   endforeach()
   # Every bad input of docs/errors.md, and the table there (tests/test_errors.py).
-  foreach(group IN ITEMS Map Scenario Graph Answer Ros Query Usage Sweep Docs)
+  foreach(group IN ITEMS Map Scenario Graph Answer Ros Query Usage Changes Sweep Docs)
     add_test(NAME errors_${group}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_errors.py
                      $<TARGET_FILE:taut_cli> ${PROJECT_SOURCE_DIR} ${group})

@@ -792,6 +792,68 @@ class Ros(Base):
                               svg, "--svg-crop", "-1"], "--svg-crop must be")
 
 
+class Replay(Base):
+    """taut replay: changes and queries from a file, one TSV row per step."""
+    HEADER = ["step", "line", "time", "kind", "cells", "update_ms", "nodes", "edges", "status",
+              "paths", "shortest", "query_ms"]
+
+    def write(self, name, text):
+        with open(self.path(name), "w") as f:
+            f.write(text)
+        return self.path(name)
+
+    def test_rows_and_answers_equal_the_changed_maps(self):
+        changes = self.write("c.txt", "# the obstacle grows, a wall closes and opens\n"
+                             "0 query 0,2 6,2 5\n"
+                             "0.5 block 4,2\n"
+                             "1 query 0,2 6,2 5\n"
+                             "2 block-rect 5,0 5,4   # a wall from top to bottom\n"
+                             "2.5 query 0,2 6,2 5\n"
+                             "3 free-rect 5,0 5,4\n"
+                             "4 query 0,2 6,2 5\n")
+        saved = self.path("after.tgraph")
+        rc, out, err = run("replay", BLOCK, changes, "--check", "--no-timing", "--save-graph",
+                           saved)
+        self.assertEqual(rc, 0, err)
+        rows = [r.split("\t") for r in out.strip("\n").split("\n")]
+        self.assertEqual(rows[0], self.HEADER)
+        rows = [dict(zip(self.HEADER, r)) for r in rows[1:]]
+        self.assertEqual([r["kind"] for r in rows],
+                         ["query", "block", "query", "block", "query", "free", "query"])
+        self.assertEqual([r["line"] for r in rows], ["2", "3", "4", "5", "6", "7", "8"])
+        self.assertEqual([r["cells"] for r in rows if r["kind"] != "query"], ["1", "5", "5"])
+        self.assertEqual([r["status"] for r in rows if r["kind"] == "query"],
+                         ["exhausted", "exhausted", "unreachable", "exhausted"])
+        self.assertTrue(all(r["update_ms"] in ("", "0.000") for r in rows))
+        # The answers are those of the changed maps, loaded from files.
+        with open(BLOCK) as f:
+            edited = self.write("edited.map", f.read().replace("..@@...", "..@@@.."))
+        for r, m in ((rows[0], BLOCK), (rows[2], edited), (rows[6], edited)):
+            rc, a, err = run("paths", m, "--start", "0,2", "--goal", "6,2", "-k", "5", "--json",
+                             "-")
+            self.assertEqual(rc, 0, err)
+            a = json.loads(a)
+            self.assertEqual(int(r["paths"]), len(a["paths"]))
+            self.assertAlmostEqual(float(r["shortest"]), a["paths"][0]["length"], places=6)
+        # The graph saved after the changes is a valid cache of the changed map.
+        rc, out, err = run("graph", edited, "--verify", saved)
+        self.assertEqual(rc, 0, err)
+        rc, out, err = run("paths", edited, "--start", "0,2", "--goal", "6,2", "--graph", saved,
+                           "--strict")
+        self.assertEqual((rc, err), (0, ""))
+
+    def test_blocked_query_cells_and_output_file(self):
+        changes = self.write("c.txt", "0 block 0,2\n0 query 0,2 6,2\n")
+        tsv = self.path("out.tsv")
+        rc, out, err = run("replay", BLOCK, changes, "-o", tsv)
+        self.assertEqual((rc, out), (0, ""), err)
+        with open(tsv) as f:
+            rows = f.read().strip("\n").split("\n")
+        self.assertEqual(len(rows), 3)
+        self.assertEqual(rows[2].split("\t")[8], "start_blocked")
+        self.assertGreaterEqual(float(rows[1].split("\t")[5]), 0.0)
+
+
 def main():
     global TAUT, SRC, BERLIN, BLOCK, WALL
     if len(sys.argv) < 3:

@@ -149,6 +149,11 @@ def u(what, args, err, files=B):
     return C("Usage", what, files, args, 2, err)
 
 
+def rp(what, text, err, code=3):
+    return C("Changes", what, {"block.map": BLOCK, "c.txt": text},
+             ["replay", "block.map", "c.txt"], code, err)
+
+
 GOOD_ANSWER = ('{"map": {"file": "block.map", "width": 7, "height": 5}, "start": [0, 2], '
                '"goal": [6, 2], "k": 2, "paths": [%s]}')
 P0 = '{"rank": 0, "length": 6.130648586880582, "waypoints": [[0.5, 2.5], [2, 2], [4, 2], [6.5, 2.5]]}'
@@ -618,9 +623,30 @@ CASES = [
     u("`--svg-crop` negative", Q + ["--svg", "a.svg", "--svg-crop=-1"],
       "taut: --svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame world), "
       "found -1"),
+
+    # ---- replay files ----
+    rp("unknown command", "0 query 0,2 6,2\n1 blok 3,3\n",
+       "taut: c.txt:2: unknown command 'blok' (expected block, free, block-rect, free-rect or "
+       "query)"),
+    rp("no time first", "block 3,3\n",
+       "taut: c.txt:1: expected a time in seconds (>= 0) first, found 'block'"),
+    rp("time going back", "2 block 3,3\n1 free 3,3\n",
+       "taut: c.txt:2: time 1 is before the previous line's"),
+    rp("cell outside the map", "0 block 7,0\n",
+       "taut: c.txt:1: expected a column X from 0 to 6, found '7'"),
+    rp("cell without a comma", "0 free 3\n", "taut: c.txt:1: expected a cell X,Y, found '3'"),
+    rp("no cells", "0 block # nothing\n",
+       "taut: c.txt:1: expected at least one cell X,Y after block"),
+    rp("rectangle corners swapped", "0 block-rect 4,4 1,1\n",
+       "taut: c.txt:1: the first corner must be the top-left one (X0 <= X1, Y0 <= Y1)"),
+    rp("query without a goal", "0 query 0,2\n",
+       "taut: c.txt:1: expected query START GOAL [K]: two cells X,Y and the paths wanted"),
+    rp("K zero", "0 query 0,2 6,2 0\n", "taut: c.txt:1: expected K from 1 to 100000, found '0'"),
+    C("Changes", "missing file", B, ["replay", "block.map", "none.txt"], 3,
+      "taut: none.txt: cannot open file"),
 ]
 
-GROUPS = ["Map", "Scenario", "Graph", "Answer", "Ros", "Query", "Usage"]
+GROUPS = ["Map", "Scenario", "Graph", "Answer", "Ros", "Query", "Usage", "Changes"]
 
 
 def run(folder, *args):
@@ -758,7 +784,8 @@ def markdown():
                         "Map": "MovingAI maps", "Scenario": "Scenarios (`--scen`)",
                         "Graph": "Graph cache files (`--graph`, `-o`)",
                         "Answer": "Answers (`taut check`)", "Ros": "ROS map_server maps",
-                        "Query": "Query cells and output files", "Usage": "Usage errors"}[group])
+                        "Query": "Query cells and output files", "Usage": "Usage errors",
+                        "Changes": "Replay files (`taut replay`)"}[group])
         for i, case in enumerate(c for c in CASES if c.group == group):
             args = " ".join(a if len(a) < 40 else a[:20] + "..." for a in case.args)
             rows.append("| %s%d | %s | `taut %s` | %d | %s | `%s.test_%02d_*` |" % (
