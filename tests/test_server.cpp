@@ -457,6 +457,61 @@ TEST(Server, MapGraphSvgAndAssets) {
   }
 }
 
+TEST(Server, EditsUpdateTheGraphAndTheAnswers) {
+  // The 7x5 block map: two classes around the obstacle; a wall at column 5 cuts the goal off.
+  const std::vector<std::string> rows = {".......", ".......", "..@@...", ".......", "......."};
+  Running run(graph_of(rows), "block.map");
+  auto c = run.client();
+  const Json before = get_json(c, "/api/paths?start=0,2&goal=6,2&k=5", 200);
+  EXPECT_EQ(before["paths"].size(), 2u);
+  const Json u = get_json(c, "/api/update?block=5,0;5,1;5,2;5,3&block=5,4", 200);
+  EXPECT_EQ(u["version"], 1);
+  EXPECT_EQ(u["changed"], 5);
+  EXPECT_GE(u["update_ms"].get<double>(), 0.0);
+  std::vector<std::string> walled = rows;
+  for (auto& r : walled) r[5] = '@';
+  const auto fresh = TangentGraph::build(test::grid_from_rows(walled));
+  EXPECT_EQ(u["nodes"], fresh.node_count());
+  EXPECT_EQ(u["edges"], fresh.edge_count());
+  const Json map = get_json(c, "/api/map", 200);
+  EXPECT_EQ(map["rows"], Json(walled));
+  EXPECT_EQ(map["graph"]["edges"], fresh.edge_count());
+  EXPECT_EQ(get_json(c, "/api/graph", 200)["edges"], fresh.edge_count());
+  const Json cut = get_json(c, "/api/paths?start=0,2&goal=6,2&k=5", 200);
+  EXPECT_EQ(cut["reachable"], false);
+  EXPECT_EQ(cut["graph"]["edges"], fresh.edge_count());
+  // A blocked end is refused; freeing one wall cell opens one way round again.
+  EXPECT_TRUE(get_json(c, "/api/paths?start=5,2&goal=6,2", 400).contains("error"));
+  const Json f = get_json(c, "/api/update?free=5,4", 200);
+  EXPECT_EQ(f["version"], 2);
+  const Json open = get_json(c, "/api/paths?start=0,2&goal=6,2&k=5", 200);
+  EXPECT_EQ(open["reachable"], true);
+  std::vector<std::string> gap = walled;
+  gap[4][5] = '.';
+  const auto answer = find_paths(TangentGraph::build(test::grid_from_rows(gap)), {0, 2}, {6, 2},
+                                 QueryOptions{});
+  ASSERT_EQ(open["paths"].size(), answer.paths.size());
+  for (size_t i = 0; i < answer.paths.size(); ++i)
+    EXPECT_EQ(open["paths"][i]["length"].get<double>(), answer.paths[i].length);
+  // Bad edits: 400 and nothing changes.
+  for (const char* bad : {"/api/update?block=7,0", "/api/update?block=1", "/api/update?paint=1,1",
+                          "/api/update?block=1,1&free=1,1", "/api/update?free=-1,0"}) {
+    const Json j = get_json(c, bad, 400);
+    EXPECT_TRUE(j.contains("error")) << bad;
+  }
+  EXPECT_EQ(get_json(c, "/api/update?free=0,0", 200)["version"], 3);  // no change, a version
+  EXPECT_EQ(get_json(c, "/api/map", 200)["rows"], Json(gap));
+}
+
+TEST(Server, EditsCanBeTurnedOff) {
+  viewer::ServeLimits limits;
+  limits.max_edit_cells = 0;
+  Running run(graph_of({"...", ".@.", "..."}), "tiny.map", limits);
+  auto c = run.client();
+  EXPECT_EQ(get_json(c, "/api/update?block=0,0", 400)["error"],
+            "/api/update changes at most 0 cells at once");
+}
+
 TEST(Server, GraphListIsCapped) {
   viewer::ServeLimits limits;
   limits.max_graph_edges = 100;

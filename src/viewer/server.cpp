@@ -28,6 +28,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "taut/graph_update.hpp"
 #include "taut/io/json.hpp"
 #include "taut/io/svg.hpp"
 #include "taut/search.hpp"
@@ -444,12 +445,32 @@ struct Conn {
 }  // namespace
 
 struct ViewerServer::Impl {
-  std::shared_ptr<const TangentGraph> graph;
-  std::unique_ptr<const HomotopyWords> words;  // the paths' class signatures
+  // What is served: the graph, the paths' class signatures and the bodies of /api/map and
+  // /api/graph. An edit of the map (/api/update) makes a new version and swaps it in; every
+  // request works on the version it started with (docs/dynamic.md).
+  struct Version {
+    std::shared_ptr<const TangentGraph> graph;
+    std::unique_ptr<const HomotopyWords> words;
+    StaticBody map_body;
+    mutable std::once_flag graph_once;  // /api/graph's body, made when first asked for
+    mutable StaticBody graph_body;
+    uint64_t number = 0;
+    double update_ms = 0;  // the update that made it
+  };
+  mutable std::mutex version_mutex;
+  mutable std::shared_ptr<const Version> version;
+  mutable std::mutex update_mutex;  // one edit at a time
+  std::shared_ptr<const Version> current() const {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    return version;
+  }
+  std::shared_ptr<const Version> make_version(std::shared_ptr<const TangentGraph> graph,
+                                              uint64_t number, double update_ms) const;
+  const StaticBody& graph_body(const Version& v) const;
+  Reply update(const Params& params) const;
   ServedMap map;
   ServeLimits limits;
   HttpLimits http;
-  StaticBody map_body, graph_body;
   std::map<std::string, StaticBody, std::less<>> assets;
   bool loopback_only = true;
   int reserved = 0;
@@ -503,6 +524,8 @@ Reply reply_of(const HttpResponse& r) {
 HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
                                         const std::atomic<bool>* cancel, int* cancelled) const {
   const auto t0 = Clock::now();
+  const std::shared_ptr<const Version> v = current();
+  const TangentGraph* graph = v->graph.get();
   const Grid& grid = graph->grid();
   PathsRequest req = preq;
   req.options.budget.cancel = cancel;
@@ -542,14 +565,15 @@ HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
   a.graph_edges = graph->edge_count();
   a.graph_ms = map.graph_ms;
   a.frame = map.frame;
-  a.words = words.get();
+  a.words = v->words.get();
   a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   // The very text `taut paths --json` writes.
   return json_response(200, format_json(answer_to_json(a)) + "\n");
 }
 
 Reply ViewerServer::Impl::paths(const Params& params, bool svg) const {
-  return reply_of(search(parse_paths_request(params, graph->grid(), limits), svg, nullptr, nullptr));
+  return reply_of(
+      search(parse_paths_request(params, current()->graph->grid(), limits), svg, nullptr, nullptr));
 }
 
 Routed ViewerServer::Impl::route(const HttpRequest& req) const {
@@ -589,7 +613,8 @@ Routed ViewerServer::Impl::route(const HttpRequest& req) const {
   }
   const auto no_page = [&](const std::string& shown) {
     refuse(404, "no such page" + shown +
-                    " (the API is /api/paths, /api/paths.svg, /api/map, /api/graph)");
+                    " (the API is /api/paths, /api/paths.svg, /api/map, /api/graph, "
+                    "/api/update)");
     res.send_body = !head;
     return out;
   };
@@ -597,7 +622,7 @@ Routed ViewerServer::Impl::route(const HttpRequest& req) const {
   try {
     if (t.path == "/api/paths" || t.path == "/api/paths.svg") {
       const Params params(t.params.begin(), t.params.end());
-      out.request = parse_paths_request(params, graph->grid(), limits);
+      out.request = parse_paths_request(params, current()->graph->grid(), limits);
       out.svg = t.path == "/api/paths.svg";
       if (!head) {
         out.search = true;
@@ -612,14 +637,21 @@ Routed ViewerServer::Impl::route(const HttpRequest& req) const {
       res.send_length = false;
       return out;
     }
+    if (t.path == "/api/update") {
+      if (head) return refuse(405, "/api/update changes the map: GET only");
+      const Params params(t.params.begin(), t.params.end());
+      res = json_response(200, update(params).body);  // bad cells: BadRequest, 400
+      return out;
+    }
     const StaticBody* body = nullptr;
+    const std::shared_ptr<const Version> version_now = current();
     if (t.path == "/api/map" || t.path == "/api/graph") {
       if (!t.params.empty()) {
         refuse(400, t.path + " takes no parameters, found '" + t.params.front().first + "'");
         res.send_body = !head;
         return out;
       }
-      body = t.path == "/api/map" ? &map_body : &graph_body;
+      body = t.path == "/api/map" ? &version_now->map_body : &graph_body(*version_now);
     } else {
       const auto it = assets.find(t.path == "/index.html" ? std::string_view("/") : t.path);
       if (it == assets.end()) return no_page(": " + t.path);
@@ -1138,6 +1170,86 @@ void ViewerServer::Impl::serve_loop() {
   }
 }
 
+std::shared_ptr<const ViewerServer::Impl::Version> ViewerServer::Impl::make_version(
+    std::shared_ptr<const TangentGraph> graph, uint64_t number, double update_ms) const {
+  auto v = std::make_shared<Version>();
+  v->graph = std::move(graph);
+  v->words = std::make_unique<const HomotopyWords>(v->graph->grid());
+  v->number = number;
+  v->update_ms = update_ms;
+  v->map_body = make_static("application/json", map_json(v->graph->grid(), *v->graph, map, limits));
+  return v;
+}
+
+const StaticBody& ViewerServer::Impl::graph_body(const Version& v) const {
+  std::call_once(v.graph_once, [&] {
+    v.graph_body = make_static("application/json", graph_json(*v.graph, limits.max_graph_edges));
+  });
+  return v.graph_body;
+}
+
+// /api/update?block=X,Y;X,Y...&free=X,Y;...: the cells change, the graph is updated
+// (update_graph, docs/dynamic.md) and served from then on; searches running keep their version.
+Reply ViewerServer::Impl::update(const Params& params) const {
+  std::vector<Cell> blocked, freed;
+  const std::shared_ptr<const Version> v = current();
+  const Grid& grid = v->graph->grid();
+  for (const auto& [key, value] : params) {
+    if (key != "block" && key != "free")
+      throw BadRequest("/api/update takes block=X,Y;X,Y... and free=X,Y;..., found '" + key + "'");
+    std::vector<Cell>& out = key == "block" ? blocked : freed;
+    size_t at = 0;
+    while (at < value.size()) {
+      size_t end = value.find(';', at);
+      if (end == std::string::npos) end = value.size();
+      const std::string_view item(value.data() + at, end - at);
+      at = end + 1;
+      const size_t comma = item.find(',');
+      int x = -1, y = -1;
+      const auto parse = [](std::string_view t, int& n) {
+        const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), n);
+        return ec == std::errc() && p == t.data() + t.size();
+      };
+      if (comma == std::string_view::npos || !parse(item.substr(0, comma), x) ||
+          !parse(item.substr(comma + 1), y))
+        throw BadRequest(key + ": expected cells X,Y separated by ';', found '" +
+                         utf8_or_replaced(std::string(item)) + "'");
+      if (!grid.in_bounds(x, y))
+        throw BadRequest(key + ": cell " + std::to_string(x) + "," + std::to_string(y) +
+                         " is outside the " + std::to_string(grid.width()) + "x" +
+                         std::to_string(grid.height()) + " map");
+      if (blocked.size() + freed.size() >= limits.max_edit_cells)
+        throw BadRequest("/api/update changes at most " + std::to_string(limits.max_edit_cells) +
+                         " cells at once");
+      out.push_back({x, y});
+    }
+  }
+  std::lock_guard<std::mutex> one_at_a_time(update_mutex);
+  const std::shared_ptr<const Version> base = current();  // the latest, after any other edit
+  const auto t0 = Clock::now();
+  UpdateStats stats;
+  TangentGraph g;
+  try {
+    g = update_graph(*base->graph, blocked, freed, &stats);
+  } catch (const std::invalid_argument& e) {
+    throw BadRequest(e.what());
+  }
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::shared_ptr<const Version> next =
+      make_version(std::make_shared<const TangentGraph>(std::move(g)), base->number + 1, ms);
+  {
+    std::lock_guard<std::mutex> lock(version_mutex);
+    version = next;
+  }
+  Json j;
+  j["version"] = next->number;
+  j["changed"] = stats.changed_cells;
+  j["update_ms"] = std::round(ms * 1000.0) / 1000.0;
+  j["nodes"] = next->graph->node_count();
+  j["edges"] = next->graph->edge_count();
+  return json_reply(200, j.dump() + "\n");
+}
+
 ViewerServer::ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap map,
                            ServeLimits limits)
     : impl_(std::make_unique<Impl>()) {
@@ -1149,17 +1261,13 @@ ViewerServer::ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap 
         "ViewerServer limits: max_k, max_time_limit_ms, max_memory_mb, threads, "
         "max_connections and the timeouts must be at least 1");
   Impl& m = *impl_;
-  m.graph = std::move(graph);
-  m.words = std::make_unique<const HomotopyWords>(m.graph->grid());
   m.map = std::move(map);
   m.map.file = utf8_or_replaced(m.map.file);
   m.limits = limits;
   m.http.max_body = limits.max_request_bytes;
   m.reserved = limits.reserved_workers >= 0 ? std::min(limits.reserved_workers, limits.threads - 1)
                                             : limits.threads / 4;
-  m.map_body = make_static("application/json",
-                           map_json(m.graph->grid(), *m.graph, m.map, limits));
-  m.graph_body = make_static("application/json", graph_json(*m.graph, limits.max_graph_edges));
+  m.version = m.make_version(std::move(graph), 0, 0);
   for (const auto& [path, a] : embedded_assets())
     m.assets[path] = make_static(std::string(a.content_type), std::string(a.content));
   m.wake_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -1203,14 +1311,18 @@ Reply ViewerServer::handle(std::string_view path, const Params& params) const {
       if (!params.empty())
         return error_reply(
             400, std::string(path) + " takes no parameters, found '" + params.front().first + "'");
-      return json_reply(200, *(path == "/api/map" ? impl_->map_body : impl_->graph_body).plain);
+      const auto v = impl_->current();
+      return json_reply(200,
+                        *(path == "/api/map" ? v->map_body : impl_->graph_body(*v)).plain);
     }
+    if (path == "/api/update") return impl_->update(params);
     const auto& assets = embedded_assets();
     const auto it = assets.find(path == "/index.html" ? std::string_view("/") : path);
     if (it != assets.end())
       return {200, std::string(it->second.content_type), std::string(it->second.content), {}};
     return error_reply(404, "no such page: " + utf8_or_replaced(std::string(path)) +
-                                " (the API is /api/paths, /api/paths.svg, /api/map, /api/graph)");
+                                " (the API is /api/paths, /api/paths.svg, /api/map, /api/graph, "
+                                "/api/update)");
   } catch (const BadRequest& e) {
     return error_reply(400, e.what());
   } catch (const std::bad_alloc&) {

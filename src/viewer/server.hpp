@@ -39,6 +39,7 @@ struct ServeLimits {
   int long_search_ms = 25;
   int reserved_workers = -1;  ///< -1: threads / 4
   int stop_grace_ms = 500;    ///< stop(): time left to send the cancelled searches' 503s
+  size_t max_edit_cells = 4096;  ///< cells one /api/update may change (0: edits refused)
 };
 
 /// @brief A reply of the API: HTTP status, content type and body.
