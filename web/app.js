@@ -24,6 +24,8 @@
     seq: 0,             // answers to older requests are dropped
     controller: null,   // AbortController of the request in flight
     ticker: 0,          // interval showing its elapsed time
+    edits: 0,           // map edits answered by /api/update
+    editing: false,     // an edit is being sent
   };
 
   // The colour of a rank, as the SVG writer draws it (src/io/svg.cpp, path_colour).
@@ -63,10 +65,7 @@
     const name = map.file.split('/').pop();
     $('map-name').textContent = name;
     document.title = `taut: ${name}`;
-    $('map-info').textContent =
-        `${w} × ${h} cells · tangent graph ${map.graph.nodes} nodes, ${map.graph.edges} edges ` +
-        `(${map.graph.ms.toFixed(1)} ms)` +
-        (map.frame ? ` · ${map.frame.resolution} m per cell` : '');
+    showMapInfo();
     if (map.frame) {
       // A ROS map: start and goal are typed in metres by default, lengths shown in metres.
       const metres = document.createElement('option');
@@ -80,6 +79,90 @@
     $('k-number').max = maxK;
     $('k').max = Math.min(maxK, 100);
     fitView();
+    draw();
+  }
+
+  function showMapInfo() {
+    const map = state.map;
+    $('map-info').textContent =
+        `${map.width} × ${map.height} cells · tangent graph ${map.graph.nodes} nodes, ` +
+        `${map.graph.edges} edges (${map.graph.ms.toFixed(1)} ms)` +
+        (map.frame ? ` · ${map.frame.resolution} m per cell` : '');
+  }
+
+  // ---- editing the map: shift-click or shift-drag toggles cells (/api/update) ----
+
+  // Sets a cell here (the server is told on release): the blocked array and its map pixel.
+  function paintCell(c, blocked) {
+    const i = c.y * state.map.width + c.x;
+    if (state.blocked[i] === (blocked ? 1 : 0)) return false;
+    state.blocked[i] = blocked ? 1 : 0;
+    const g = state.mapImage.getContext('2d');
+    g.fillStyle = blocked ? 'rgb(52,52,56)' : 'rgb(250,250,246)';
+    g.fillRect(c.x, c.y, 1, 1);
+    return true;
+  }
+
+  // The cells a drag passed from a to b (every cell the segment between their centres meets,
+  // sampled at a quarter cell), painted.
+  function paintLine(a, b, paint) {
+    const n = Math.max(1, Math.ceil(4 * Math.hypot(b.x - a.x, b.y - a.y)));
+    for (let i = 0; i <= n; ++i) {
+      const c = { x: Math.round(a.x + (b.x - a.x) * i / n), y: Math.round(a.y + (b.y - a.y) * i / n) };
+      if (!inMap(c)) continue;
+      const key = c.y * state.map.width + c.x;
+      if (paint.cells.has(key)) continue;
+      if (paintCell(c, paint.value)) paint.cells.set(key, c);
+    }
+  }
+
+  // Sends the painted cells (in requests of at most 400 cells: the request line's cap), then
+  // shows the update time and re-runs the query on the new graph.
+  async function sendEdit(paint) {
+    const cells = [...paint.cells.values()];
+    draw();
+    if (cells.length === 0) return;
+    state.editing = true;
+    document.body.dataset.edit = 'sending';
+    let total = 0, changed = 0, last = null;
+    try {
+      for (let i = 0; i < cells.length; i += 400) {
+        const list = cells.slice(i, i + 400).map((c) => `${c.x},${c.y}`).join(';');
+        const res = await fetch(`/api/update?${paint.value ? 'block' : 'free'}=${list}`);
+        const body = await res.json();
+        if (!res.ok) throw new Error(body.error || `HTTP ${res.status}`);
+        total += body.update_ms;
+        changed += body.changed;
+        last = body;
+      }
+    } catch (err) {
+      for (const c of cells) paintCell(c, !paint.value);  // as the server still has them
+      state.editing = false;
+      document.body.dataset.edit = 'error';
+      showStatus(`The map edit was refused: ${err.message}`, true);
+      draw();
+      return;
+    }
+    state.editing = false;
+    state.edits += 1;
+    state.map.graph.nodes = last.nodes;
+    state.map.graph.edges = last.edges;
+    showMapInfo();
+    $('edit-info').textContent =
+        `${changed} ${changed === 1 ? 'cell' : 'cells'} ${paint.value ? 'blocked' : 'freed'}: ` +
+        `graph updated in ${total.toFixed(2)} ms (version ${last.version})`;
+    document.body.dataset.edit = 'done';
+    state.graph = null;  // the tangent graph drawn is the old one
+    state.graphPath = null;
+    if (state.showGraph) toggleGraph();
+    const endBlocked = [state.start, state.goal].find((c) => c && isBlocked(c));
+    if (endBlocked) {
+      ++state.seq;
+      clearAnswer();
+      showStatus(`Cell ${endBlocked.x},${endBlocked.y} is blocked now: pick another end.`, true);
+    } else if (state.start && state.goal) {
+      runQuery();
+    }
     draw();
   }
 
@@ -291,14 +374,31 @@
   // ---- pointer: drag pans, a click sets an end, the wheel zooms ----
 
   let drag = null;
+  let paint = null;  // a shift-drag: {value: block or free, cells: Map, last: cell}
   canvas.addEventListener('pointerdown', (ev) => {
     if (ev.button !== 0) return;
     const [px, py] = eventPoint(ev);
+    if (ev.shiftKey && state.map && !state.editing) {
+      const c = cellAt(px, py);
+      if (!inMap(c)) return;
+      paint = { value: !isBlocked(c), cells: new Map(), last: c, id: ev.pointerId };
+      paintLine(c, c, paint);
+      canvas.setPointerCapture(ev.pointerId);
+      draw();
+      return;
+    }
     drag = { px, py, ox: state.view.ox, oy: state.view.oy, moved: false, id: ev.pointerId };
     canvas.setPointerCapture(ev.pointerId);
   });
   canvas.addEventListener('pointermove', (ev) => {
     const [px, py] = eventPoint(ev);
+    if (paint) {
+      const c = cellAt(px, py);
+      paintLine(paint.last, c, paint);
+      paint.last = c;
+      draw();
+      return;
+    }
     if (drag) {
       if (!drag.moved && Math.hypot(px - drag.px, py - drag.py) > 4) {
         drag.moved = true;
@@ -323,6 +423,12 @@
     setHover(pathNear(px, py), false);
   });
   canvas.addEventListener('pointerup', (ev) => {
+    if (paint) {
+      const p = paint;
+      paint = null;
+      sendEdit(p);
+      return;
+    }
     if (!drag) return;
     const wasClick = !drag.moved;
     drag = null;
@@ -333,6 +439,11 @@
     }
   });
   canvas.addEventListener('pointercancel', () => {
+    if (paint) {
+      const p = paint;
+      paint = null;
+      sendEdit(p);
+    }
     drag = null;
     canvas.classList.remove('panning');
   });

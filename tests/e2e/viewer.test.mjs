@@ -273,6 +273,70 @@ async function main() {
     await page.waitForFunction(() => /edges/.test(document.getElementById('graph-note').textContent), null, { timeout: 30000 });
     check(true, `the tangent graph toggle draws the graph ${await page.textContent('#graph-note')}`);
 
+    // Editing the map: a shift-click on the shortest path blocks the cell there, the graph is
+    // updated at once (its time shown) and the paths are recomputed on it; a shift-drag blocks
+    // the cells it passes and one from a blocked cell frees them again.
+    const mapCell = async (c) => {
+      const mapNow = await (await fetch(`${origin}/api/map`)).json();
+      return mapNow.rows[c.y][c.x];
+    };
+    const before = await (await fetch(`${origin}/api/paths?${await page.evaluate(() => window.tautViewer.state.query)}`)).json();
+    const wp = before.paths[0].waypoints;
+    const on = { x: Math.floor(wp[0][0] + (wp[1][0] - wp[0][0]) / 3), y: Math.floor(wp[0][1] + (wp[1][1] - wp[0][1]) / 3) };
+    const onPage = await at(on.x, on.y);
+    const editsBefore = await page.evaluate(() => window.tautViewer.state.edits);
+    await page.keyboard.down('Shift');
+    await page.mouse.click(onPage.x, onPage.y);
+    await page.keyboard.up('Shift');
+    await page.waitForFunction((n) => window.tautViewer.state.edits === n + 1, editsBefore, { timeout: 30000 });
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    const editInfo = await page.textContent('#edit-info');
+    check(/1 cell blocked: graph updated in [\d.]+ ms/.test(editInfo), `a shift-click blocks a cell and shows the update time: "${editInfo}"`);
+    check(await mapCell(on) === '@', `the server's map has cell ${on.x},${on.y} blocked`);
+    check((await page.textContent('#start-text')) === args.start, 'the ends are kept');
+    const editedQuery = await page.evaluate(() => window.tautViewer.state.query);
+    const edited = await (await fetch(`${origin}/api/paths?${editedQuery}`)).json();
+    const editedLengths = await page.$$eval('#paths li', (lis) => lis.map((li) => Number(li.dataset.length)));
+    check(edited.paths.length === editedLengths.length && edited.paths.every((p, i) => Math.abs(p.length - editedLengths[i]) < 1e-9) &&
+          edited.graph.edges === (await (await fetch(`${origin}/api/map`)).json()).graph.edges,
+          'the paths were recomputed on the updated graph (the list matches /api/paths)');
+    check(edited.paths[0].length >= before.paths[0].length, `the shortest path is no shorter: ${edited.paths[0].length.toFixed(3)} >= ${before.paths[0].length.toFixed(3)}`);
+    // A shift-drag over free cells next to the start blocks them; a drag from a blocked cell frees.
+    const row = sy + 3;
+    const freeRun = [];
+    for (let x = 1; x < 250 && freeRun.length < 4; ++x) {
+      if (await page.evaluate(([x, y]) => window.tautViewer.state.blocked[y * 256 + x] === 0, [x, row])) freeRun.push(x);
+      else freeRun.length = 0;
+    }
+    const a = await at(freeRun[0], row), b = await at(freeRun[3], row);
+    const dragOnce = async () => {
+      const n = await page.evaluate(() => window.tautViewer.state.edits);
+      await page.keyboard.down('Shift');
+      await page.mouse.move(a.x, a.y);
+      await page.mouse.down();
+      await page.mouse.move(b.x, b.y, { steps: 8 });
+      await page.mouse.up();
+      await page.keyboard.up('Shift');
+      await page.waitForFunction((n) => window.tautViewer.state.edits === n + 1, n, { timeout: 30000 });
+      await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    };
+    await dragOnce();
+    const dragged = await Promise.all(freeRun.map((x) => mapCell({ x, y: row })));
+    check(dragged.every((c) => c === '@') && /4 cells blocked/.test(await page.textContent('#edit-info')),
+          `a shift-drag blocks the cells it passes: ${dragged.join('')}`);
+    await dragOnce();
+    const undone = await Promise.all(freeRun.map((x) => mapCell({ x, y: row })));
+    check(undone.every((c) => c === '.') && /4 cells freed/.test(await page.textContent('#edit-info')),
+          `a shift-drag from a blocked cell frees them: ${undone.join('')}`);
+    await page.keyboard.down('Shift');
+    await page.mouse.click(onPage.x, onPage.y);
+    await page.keyboard.up('Shift');
+    await page.waitForFunction((n) => window.tautViewer.state.edits === n + 4, editsBefore, { timeout: 30000 });
+    await page.waitForSelector('body[data-query="done"]', { timeout: 30000 });
+    const restored = await page.$$eval('#paths li', (lis) => lis.map((li) => Number(li.dataset.length)));
+    check(restored.length === lengths.length && restored.every((l, i) => Math.abs(l - lengths[i]) < 1e-9),
+          'freeing the cell again gives the first answer back');
+
     // A bad K is a 400 with a message.
     const bad = await fetch(`${origin}/api/paths?start=${args.start}&goal=${args.goal}&k=0`);
     check(bad.status === 400 && /k must be/.test((await bad.json()).error), 'k=0 is a 400 with a message');
