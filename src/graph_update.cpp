@@ -295,12 +295,17 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         if (cross(lo, d) < 0) lo = d;
         if (cross(hi, d) > 0) hi = d;
       }
-      const EdgeId from = first_not_before(lo), to = first_after(hi);
+      // Most cones hold no edge: the first edge at or after lo already lies past hi.
+      const auto past_hi = [&](EdgeId e) {
+        return order(hi, old.nodes_[old.targets_[e]].point() - pu);
+      };
+      const EdgeId from = first_not_before(lo);
       if (order(hi, lo)) {  // the cone wraps past the list's start
         for (EdgeId e = from; e < b1; ++e) check(u, e);
-        for (EdgeId e = b0; e < to; ++e) check(u, e);
-      } else {
-        for (EdgeId e = from; e < to; ++e) check(u, e);
+        if (b0 < b1 && !past_hi(b0))
+          for (EdgeId e = b0, to = first_after(hi); e < to; ++e) check(u, e);
+      } else if (from < b1 && !past_hi(from)) {
+        for (EdgeId e = from, to = first_after(hi); e < to; ++e) check(u, e);
       }
     }
   }
@@ -443,6 +448,15 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::vector<int64_t> shift(n, 0);
   for (NodeId v = 0; v < n; ++v)
     if (!changed(v)) shift[v] = int64_t{g.offsets_[v]} - int64_t{old.offsets_[to_old[v]]};
+  // Per old node, what the copy of an edge to it needs, in one place (one load per edge).
+  struct Move {
+    NodeId id;
+    uint32_t changed;
+    int64_t shift;
+  };
+  std::vector<Move> moves(n0, Move{kNone, 1, 0});
+  for (NodeId v = 0; v < n; ++v)
+    if (to_old[v] != kNone) moves[to_old[v]] = {v, uint32_t(changed(v)), shift[v]};
   for (NodeId u = 0; u < n; ++u) {
     EdgeId e = g.offsets_[u];
     if (changed(u)) {
@@ -457,36 +471,55 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       continue;
     }
     const NodeId ou = to_old[u];
+    std::copy(old.lengths_.begin() + old.offsets_[ou], old.lengths_.begin() + old.offsets_[ou + 1],
+              g.lengths_.begin() + e);
     for (EdgeId oe = old.offsets_[ou]; oe < old.offsets_[ou + 1]; ++oe, ++e) {
-      const NodeId v = to_new[old.targets_[oe]];
-      g.targets_[e] = v;
-      g.lengths_[e] = old.lengths_[oe];
-      if (changed(v)) continue;  // set from v's side below
-      const int64_t s = shift[v];
+      const Move& mv = moves[old.targets_[oe]];
+      g.targets_[e] = mv.id;
+      if (mv.changed) continue;  // set from v's side below
+      const int64_t s = mv.shift;
       g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{oe}]} + s);
       g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{oe} + 1]} + s);
       g.reverse_[e] = EdgeId(int64_t{old.reverse_[oe]} + s);
     }
   }
   // Every edge at a changed list, both directions: its reverse found in the other end's list
-  // by the lists' angular order, its successor range from the new lists.
+  // (an unchanged one: through the old edge, found by id in v's old list; else by the lists'
+  // angular order), its successor range from the new lists.
+  std::vector<std::pair<NodeId, EdgeId>> old_edges;  // v's old list: (new id of target, edge)
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
     const Point pv = g.nodes_[v].point();
+    old_edges.clear();
+    if (to_old[v] != kNone)
+      for (EdgeId oe = old.offsets_[to_old[v]]; oe < old.offsets_[to_old[v] + 1]; ++oe)
+        if (moves[old.targets_[oe]].id != kNone) old_edges.push_back({moves[old.targets_[oe]].id, oe});
+    std::sort(old_edges.begin(), old_edges.end());
     for (EdgeId e = g.offsets_[v]; e < g.offsets_[v + 1]; ++e) {
       const NodeId u = g.targets_[e];
       if (changed(u) && u < v) continue;  // done from u's list
       const Point pu = g.nodes_[u].point(), d = pv - pu;
-      const AngleLess order{-g.nodes_[u].quadrant.dir()};
-      EdgeId lo = g.offsets_[u], hi = g.offsets_[u + 1];
-      while (lo < hi) {
-        const EdgeId mid = lo + (hi - lo) / 2;
-        if (order.list_less(g.nodes_[g.targets_[mid]].point() - pu, d))
-          lo = mid + 1;
-        else
-          hi = mid;
+      EdgeId lo = 0;
+      if (!changed(u)) {
+        // u's list is the old one moved, so v -> u was an edge of the old graph.
+        const auto it = std::lower_bound(old_edges.begin(), old_edges.end(),
+                                         std::pair{u, EdgeId{0}});
+        if (it == old_edges.end() || it->first != u)
+          throw std::logic_error("graph update: an unchanged list gained an edge");
+        lo = EdgeId(int64_t{old.reverse_[it->second]} + shift[u]);
+      } else {
+        const AngleLess order{-g.nodes_[u].quadrant.dir()};
+        EdgeId hi = g.offsets_[u + 1];
+        lo = g.offsets_[u];
+        while (lo < hi) {
+          const EdgeId mid = lo + (hi - lo) / 2;
+          if (order.list_less(g.nodes_[g.targets_[mid]].point() - pu, d))
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
       }
-      if (lo == g.offsets_[u + 1] || g.targets_[lo] != v)
+      if (lo >= g.offsets_[u + 1] || g.targets_[lo] != v)
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
