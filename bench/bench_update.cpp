@@ -3,7 +3,8 @@
 // block's free cells become blocked) on London_2_512 and London_2_1024, cycling through 16
 // places; "free" undoes each block on the graph that has it. "reuse" makes each result in the
 // memory of the one before (update_graph's spare, as a replanning loop would), "fresh" in new
-// memory (its page faults included). Quote medians:
+// memory (as the allocator gives it; glibc mostly returns the pages just freed). Each starts with
+// one untimed round over the places. Quote medians:
 //   bench_update --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -64,6 +65,14 @@ void BM_Update(benchmark::State& state, std::string name, int side, bool undo, b
   size_t i = 0;
   taut::UpdateStats stats, total;
   taut::TangentGraph spare;  // with `reuse`: the previous result, as a replanning loop has one
+  // One untimed round over the places first: the allocator's first fresh pages (page faults,
+  // tens of ms on this VM) are not an update's cost in a running loop.
+  for (size_t p = 0; p < places.size(); ++p) {
+    taut::TangentGraph* s = reuse ? &spare : nullptr;
+    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], nullptr, s)
+                                : taut::update_graph(f.graph, places[p], {}, nullptr, s);
+    if (reuse) spare = std::move(g);
+  }
   for (auto _ : state) {
     const size_t p = i++ % places.size();
     taut::TangentGraph* s = reuse ? &spare : nullptr;

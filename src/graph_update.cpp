@@ -485,7 +485,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   }
   // Every edge at a changed list, both directions: its reverse found in the other end's list
   // (an unchanged one: through the old edge, found by id in v's old list; else by the lists'
-  // angular order), its successor range from the new lists.
+  // angular order), and the range of one into an unchanged list moved from the old graph.
   std::vector<std::pair<NodeId, EdgeId>> old_edges;  // v's old list: (new id of target, edge)
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
@@ -523,19 +523,48 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
-      const auto [b, en] = g.taut_range(pu, v);
-      g.succ_[2 * size_t{lo}] = b;
-      g.succ_[2 * size_t{lo} + 1] = en;
-      if (changed(u)) {
-        const auto [b2, en2] = g.taut_range(pv, u);
-        g.succ_[2 * size_t{e}] = b2;
-        g.succ_[2 * size_t{e} + 1] = en2;
-      } else {
+      if (!changed(u)) {
         // u's list is the old one moved: v -> u was an edge, its range in that list is moved.
+        // (Into a changed u, the sweep below sets it.)
         const EdgeId r = old.reverse_[EdgeId(int64_t{lo} - shift[u])];
         g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{r}]} + shift[u]);
         g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{r} + 1]} + shift[u]);
       }
+    }
+  }
+  // The successor ranges of the edges into each changed list v: every edge into v is the
+  // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
+  // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
+  // of v's angular order (angle t in [0, 180) from the direction away from q) has as successors
+  // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
+  // one in the second half those of the first half above t - 180, a suffix starting later as t
+  // grows. So each boundary only moves forward along the list (the same taut_turn tests).
+  for (NodeId v = 0; v < n; ++v) {
+    if (!changed(v)) continue;
+    const Node& nv = g.nodes_[v];
+    const Point pv = nv.point();
+    const AngleLess order{-nv.quadrant.dir()};
+    const EdgeId b0 = g.offsets_[v], b1 = g.offsets_[v + 1];
+    EdgeId mid = b0;
+    while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
+    const auto taut = [&](Point from, EdgeId w) {
+      return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
+    };
+    EdgeId p = mid;
+    for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < b1 && taut(from, p)) ++p;
+      const EdgeId into = g.reverse_[e];
+      g.succ_[2 * size_t{into}] = mid;
+      g.succ_[2 * size_t{into} + 1] = p;
+    }
+    p = b0;
+    for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < mid && !taut(from, p)) ++p;
+      const EdgeId into = g.reverse_[e];
+      g.succ_[2 * size_t{into}] = p;
+      g.succ_[2 * size_t{into} + 1] = mid;
     }
   }
   return g;
