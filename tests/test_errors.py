@@ -551,7 +551,7 @@ CASES = [
     # ---- usage errors ----
     u("no command", [], "taut: A subcommand is required (see taut --help)"),
     u("unknown command", ["frobnicate"],
-      "taut: unknown command 'frobnicate' (expected graph, paths, check or serve; see taut --help)"),
+      "taut: unknown command 'frobnicate' (expected graph, paths, check, serve or replay; see taut --help)"),
     u("unknown option", Q + ["--bogus"],
       "taut: The following argument was not expected: --bogus (see taut --help)"),
     u("extra argument", ["graph", "block.map", "extra"],
