@@ -1,6 +1,6 @@
 // taut.cpp: the taut command-line program: `graph`, `paths` (one query or a scenario batch),
-// `check`, `serve` (apps/serve.cpp) and `replay` (timed map changes, docs/dynamic.md). A thin layer over the library; options and exit codes are
-// documented in docs/cli.md.
+// `check`, `serve` (apps/serve.cpp) and `replay` (timed map changes, docs/dynamic.md). A thin
+// layer over the library; options and exit codes are documented in docs/cli.md.
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>

@@ -672,7 +672,6 @@ void pickle_by_state(Class& cls) {
       py::arg("protocol"), "pickle support: the class, and the state of __getstate__");
 }
 
-
 // Graph.update's cells: a sequence of (x, y) pairs or an N x 2 integer array, each in the map.
 std::vector<Cell> cells_arg(const CellsArg& arg, const char* what, const Grid& grid) {
   std::vector<Cell> out;

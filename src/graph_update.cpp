@@ -152,8 +152,7 @@ std::string GraphUpdater::geometry_difference(const TangentGraph& a, const Tange
   for (int y = 0; y < a.grid_.height(); ++y)
     for (int x = 0; x < a.grid_.width(); ++x)
       if (a.regions_.label({x, y}) != b.regions_.label({x, y}))
-        return "the region of cell (" + std::to_string(x) + ", " + std::to_string(y) +
-               ") differs";
+        return "the region of cell (" + std::to_string(x) + ", " + std::to_string(y) + ") differs";
   return {};
 }
 
@@ -181,12 +180,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
       for (int vx = a.x0; vx <= a.x1 + 1; ++vx)
         if (grid.is_convex_corner(vx, vy)) fresh.push_back({vx, vy, corner_quadrant(grid, vx, vy)});
-  std::sort(fresh.begin(), fresh.end(), [](const Node& a, const Node& b) {
-    return a.vy != b.vy ? a.vy < b.vy : a.vx < b.vx;
-  });
+  std::sort(fresh.begin(), fresh.end(),
+            [](const Node& a, const Node& b) { return a.vy != b.vy ? a.vy < b.vy : a.vx < b.vx; });
   const size_t n0 = old.nodes_.size();
   std::vector<NodeId> to_new(n0, kNone);
-  std::vector<NodeId> to_old;  // per new node, or kNone
+  std::vector<NodeId> to_old;    // per new node, or kNone
   std::vector<uint8_t> at_area;  // per new node: one of the fresh corners
   g.nodes_.clear();
   g.nodes_.reserve(n0 + fresh.size());
@@ -195,9 +193,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   {
     size_t f = 0;
     const auto flush_fresh_before = [&](const Node* limit) {
-      while (f < fresh.size() &&
-             (!limit || fresh[f].vy < limit->vy ||
-              (fresh[f].vy == limit->vy && fresh[f].vx < limit->vx))) {
+      while (f < fresh.size() && (!limit || fresh[f].vy < limit->vy ||
+                                  (fresh[f].vy == limit->vy && fresh[f].vx < limit->vx))) {
         g.nodes_.push_back(fresh[f++]);
         to_old.push_back(kNone);
         at_area.push_back(1);
@@ -368,9 +365,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         // Slopes dx/dy over the area's part in the quadrant: smallest at the least dx and the
         // largest dy, largest at the largest dx and the least dy (infinite at dy = 0).
         const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), ay1 - y0};
-        const VisibilityScanner::Slope hi =
-            ay0 - y0 <= 0 ? VisibilityScanner::Slope{1, 0}
-                          : VisibilityScanner::Slope{ax1 - x0, ay0 - y0};
+        const VisibilityScanner::Slope hi = ay0 - y0 <= 0
+                                                ? VisibilityScanner::Slope{1, 0}
+                                                : VisibilityScanner::Slope{ax1 - x0, ay0 - y0};
         scanner.scan_cone(pu, sx, sy, lo, hi, buf, visit);
       }
       if (pu.y >= a.Y0() && pu.y <= a.Y1()) {
@@ -432,11 +429,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // by their list's move), changed ones written and their edges' ranges derived ----
   g.offsets_.assign(n + 1, 0);
   for (NodeId u = 0; u < n; ++u) {
-    const uint64_t deg = changed(u) ? uint64_t{lists[list_of[u]].second - lists[list_of[u]].first}
-                                    : uint64_t{old.offsets_[to_old[u] + 1] - old.offsets_[to_old[u]]};
+    const uint64_t deg = changed(u)
+                             ? uint64_t{lists[list_of[u]].second - lists[list_of[u]].first}
+                             : uint64_t{old.offsets_[to_old[u] + 1] - old.offsets_[to_old[u]]};
     const uint64_t end = uint64_t{g.offsets_[u]} + deg;
-    if (end > std::numeric_limits<EdgeId>::max())
-      throw GraphTooLarge(n, end, 0, true);
+    if (end > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, end, 0, true);
     g.offsets_[u + 1] = EdgeId(end);
   }
   const size_t m = g.offsets_[n];
@@ -493,7 +490,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     old_edges.clear();
     if (to_old[v] != kNone)
       for (EdgeId oe = old.offsets_[to_old[v]]; oe < old.offsets_[to_old[v] + 1]; ++oe)
-        if (moves[old.targets_[oe]].id != kNone) old_edges.push_back({moves[old.targets_[oe]].id, oe});
+        if (moves[old.targets_[oe]].id != kNone)
+          old_edges.push_back({moves[old.targets_[oe]].id, oe});
     std::sort(old_edges.begin(), old_edges.end());
     for (EdgeId e = g.offsets_[v]; e < g.offsets_[v + 1]; ++e) {
       const NodeId u = g.targets_[e];
@@ -502,8 +500,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       EdgeId lo = 0;
       if (!changed(u)) {
         // u's list is the old one moved, so v -> u was an edge of the old graph.
-        const auto it = std::lower_bound(old_edges.begin(), old_edges.end(),
-                                         std::pair{u, EdgeId{0}});
+        const auto it =
+            std::lower_bound(old_edges.begin(), old_edges.end(), std::pair{u, EdgeId{0}});
         if (it == old_edges.end() || it->first != u)
           throw std::logic_error("graph update: an unchanged list gained an edge");
         lo = EdgeId(int64_t{old.reverse_[it->second]} + shift[u]);
@@ -645,8 +643,8 @@ std::string graph_difference(const TangentGraph& a, const TangentGraph& b) {
     if (!(a.node(u) == b.node(u))) return at(u) + " differs";
     if (a.first_edge(u) != b.first_edge(u) || a.end_edge(u) != b.end_edge(u))
       return at(u) + ": edges " + std::to_string(a.first_edge(u)) + ".." +
-             std::to_string(a.end_edge(u)) + " against " + std::to_string(b.first_edge(u)) +
-             ".." + std::to_string(b.end_edge(u));
+             std::to_string(a.end_edge(u)) + " against " + std::to_string(b.first_edge(u)) + ".." +
+             std::to_string(b.end_edge(u));
     for (EdgeId e = a.first_edge(u); e < a.end_edge(u); ++e) {
       const std::string edge = at(u) + ", edge " + std::to_string(e);
       if (a.target(e) != b.target(e))

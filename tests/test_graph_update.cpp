@@ -100,13 +100,11 @@ void random_change(const Grid& g, std::mt19937& rng, std::vector<Cell>& blocked,
     }
     case 5: {  // several scattered cells at once, blocked and freed
       for (int i = 0, k = 1 + pick(6); i < k; ++i) toggle({pick(w), pick(h)});
-      std::sort(blocked.begin(), blocked.end(), [](Cell a, Cell b) {
-        return a.y != b.y ? a.y < b.y : a.x < b.x;
-      });
+      std::sort(blocked.begin(), blocked.end(),
+                [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
       blocked.erase(std::unique(blocked.begin(), blocked.end()), blocked.end());
-      std::sort(freed.begin(), freed.end(), [](Cell a, Cell b) {
-        return a.y != b.y ? a.y < b.y : a.x < b.x;
-      });
+      std::sort(freed.begin(), freed.end(),
+                [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
       freed.erase(std::unique(freed.begin(), freed.end()), freed.end());
       break;
     }
@@ -146,13 +144,8 @@ TEST(GraphUpdate, SingleCellInAnEmptyMap) {
 TEST(GraphUpdate, HoleInAWallOpensEdgesThroughIt) {
   // A wall with one gap: freeing a second gap cell far from every corner of the wall's ends
   // opens edges between corners on both sides that pass through the new gap.
-  const Grid g = test::grid_from_rows({"..........",
-                                       "..@....@..",
-                                       "..........",
-                                       "@@@@@.@@@@",
-                                       "..........",
-                                       "...@...@..",
-                                       ".........."});
+  const Grid g = test::grid_from_rows({"..........", "..@....@..", "..........", "@@@@@.@@@@",
+                                       "..........", "...@...@..", ".........."});
   const TangentGraph before = TangentGraph::build(g);
   UpdateStats stats;
   const std::vector<Cell> hole{{3, 3}};
@@ -203,7 +196,8 @@ TEST(GraphUpdate, RealMapBlocksAppearAndVanish) {
     const int x0 = int(rng() % unsigned(256 - side)), y0 = int(rng() % unsigned(256 - side));
     std::vector<Cell> blocked, freed;
     for (int y = y0; y < y0 + side; ++y)
-      for (int x = x0; x < x0 + side; ++x) (g.grid().blocked(x, y) ? freed : blocked).push_back({x, y});
+      for (int x = x0; x < x0 + side; ++x)
+        (g.grid().blocked(x, y) ? freed : blocked).push_back({x, y});
     const TangentGraph next = update_graph(g, blocked, freed);
     expect_equal(next, next.grid(), "step " + std::to_string(step));
     if (HasFatalFailure()) return;

@@ -71,12 +71,13 @@ std::vector<ReplayStep> parse_replay(const std::string& text, const std::string&
       step.time = std::strtod(t.c_str(), &stop);
       if (t.empty() || *stop != '\0' || !std::isfinite(step.time) || step.time < 0)
         throw fail("expected a time in seconds (>= 0) first, found '" + t + "'");
-      if (step.time < last_time)
-        throw fail("time " + t + " is before the previous line's");
+      if (step.time < last_time) throw fail("time " + t + " is before the previous line's");
       last_time = step.time;
     }
-    if (w.size() < 2) throw fail("expected a command after the time: block, free, block-rect, "
-                                 "free-rect or query");
+    if (w.size() < 2)
+      throw fail(
+          "expected a command after the time: block, free, block-rect, "
+          "free-rect or query");
     const std::string_view cmd = w[1];
     if (cmd == "block" || cmd == "free") {
       step.kind = cmd == "block" ? ReplayStep::Kind::block : ReplayStep::Kind::free;
@@ -87,8 +88,8 @@ std::vector<ReplayStep> parse_replay(const std::string& text, const std::string&
       for (size_t i = 2; i < w.size(); ++i) step.cells.push_back(cell(w[i]));
     } else if (cmd == "block-rect" || cmd == "free-rect") {
       step.kind = cmd == "block-rect" ? ReplayStep::Kind::block : ReplayStep::Kind::free;
-      if (w.size() != 4) throw fail("expected two corner cells X0,Y0 X1,Y1 after " +
-                                    std::string(cmd));
+      if (w.size() != 4)
+        throw fail("expected two corner cells X0,Y0 X1,Y1 after " + std::string(cmd));
       const Cell a = cell(w[2]), b = cell(w[3]);
       if (a.x > b.x || a.y > b.y)
         throw fail("the first corner must be the top-left one (X0 <= X1, Y0 <= Y1)");

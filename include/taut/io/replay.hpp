@@ -15,8 +15,8 @@ inline constexpr uint64_t kMaxReplayFileBytes = uint64_t{64} << 20;  ///< 64 MiB
 /// @brief One line of a replay file: a change of cells or a query.
 struct ReplayStep {
   enum class Kind { block, free, query };
-  int line = 0;       ///< its line in the file
-  double time = 0;    ///< seconds, as written (non-decreasing)
+  int line = 0;     ///< its line in the file
+  double time = 0;  ///< seconds, as written (non-decreasing)
   Kind kind = Kind::query;
   std::vector<Cell> cells;  ///< block / free: the cells (rectangles expanded)
   Cell start, goal;         ///< query
