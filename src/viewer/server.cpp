@@ -454,8 +454,7 @@ struct ViewerServer::Impl {
     StaticBody map_body;
     mutable std::once_flag graph_once;  // /api/graph's body, made when first asked for
     mutable StaticBody graph_body;
-    uint64_t number = 0;
-    double update_ms = 0;  // the update that made it
+    uint64_t number = 0;  // edits before it
   };
   mutable std::mutex version_mutex;
   mutable std::shared_ptr<const Version> version;
@@ -465,7 +464,7 @@ struct ViewerServer::Impl {
     return version;
   }
   std::shared_ptr<const Version> make_version(std::shared_ptr<const TangentGraph> graph,
-                                              uint64_t number, double update_ms) const;
+                                              uint64_t number) const;
   const StaticBody& graph_body(const Version& v) const;
   Reply update(const Params& params) const;
   ServedMap map;
@@ -1171,12 +1170,11 @@ void ViewerServer::Impl::serve_loop() {
 }
 
 std::shared_ptr<const ViewerServer::Impl::Version> ViewerServer::Impl::make_version(
-    std::shared_ptr<const TangentGraph> graph, uint64_t number, double update_ms) const {
+    std::shared_ptr<const TangentGraph> graph, uint64_t number) const {
   auto v = std::make_shared<Version>();
   v->graph = std::move(graph);
   v->words = std::make_unique<const HomotopyWords>(v->graph->grid());
   v->number = number;
-  v->update_ms = update_ms;
   v->map_body = make_static("application/json", map_json(v->graph->grid(), *v->graph, map, limits));
   return v;
 }
@@ -1236,7 +1234,7 @@ Reply ViewerServer::Impl::update(const Params& params) const {
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   std::shared_ptr<const Version> next =
-      make_version(std::make_shared<const TangentGraph>(std::move(g)), base->number + 1, ms);
+      make_version(std::make_shared<const TangentGraph>(std::move(g)), base->number + 1);
   {
     std::lock_guard<std::mutex> lock(version_mutex);
     version = next;
@@ -1267,7 +1265,7 @@ ViewerServer::ViewerServer(std::shared_ptr<const TangentGraph> graph, ServedMap 
   m.http.max_body = limits.max_request_bytes;
   m.reserved = limits.reserved_workers >= 0 ? std::min(limits.reserved_workers, limits.threads - 1)
                                             : limits.threads / 4;
-  m.version = m.make_version(std::move(graph), 0, 0);
+  m.version = m.make_version(std::move(graph), 0);
   for (const auto& [path, a] : embedded_assets())
     m.assets[path] = make_static(std::string(a.content_type), std::string(a.content));
   m.wake_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
