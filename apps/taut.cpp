@@ -889,9 +889,9 @@ void add_replay_command(CLI::App& app, ReplayCommand& c) {
       "replay", "Apply a file of timed map changes to the graph and answer its queries");
   take_last(cmd);
   add_map_options(*cmd, c.map);
-  cmd->add_option("changes", c.changes, "The replay file (docs/dynamic.md)")
+  cmd->add_option("CHANGES", c.changes, "The replay file (docs/dynamic.md)")
       ->required()
-      ->type_name("CHANGES");
+      ->type_name("FILE");
   add_graph_options(*cmd, c.graph);
   cmd->add_option("-o,--output", c.output, "Write the TSV rows here (default -: stdout)")
       ->type_name("FILE");
