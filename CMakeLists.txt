@@ -58,7 +58,14 @@ add_library(taut
   src/geometry.cpp
   src/visibility.cpp
   src/tangent_graph.cpp
-  src/search.cpp
+  src/search/find_paths.cpp
+  src/search/connect.cpp
+  src/search/heuristic.cpp
+  src/search/partial_paths.cpp
+  src/search/constraints.cpp
+  src/search/bound.cpp
+  src/search/best_first.cpp
+  src/search/paper.cpp
   src/homotopy.cpp
   src/verify.cpp
   src/inflate.cpp
@@ -77,6 +84,8 @@ add_library(taut::taut ALIAS taut)
 target_include_directories(taut PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The search's private headers: src/search/*.hpp, included as "search/NAME.hpp".
+target_include_directories(taut PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(taut PUBLIC cxx_std_20)
 target_link_libraries(taut PUBLIC Threads::Threads)
 find_package(nlohmann_json CONFIG REQUIRED)

@@ -1,0 +1,32 @@
+// search/constants.hpp: the sentinels and tuning constants the search's parts share.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace taut::detail {
+
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// PartialPath::level beyond the budget levels: the simplicity-aware bound is exact; the path has
+// no simple completion; it was checked for that after its expansion and has one; one of its
+// children was found dead.
+constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253, kOneDeadChild = 252;
+// Partial paths up to this depth keep the box of all their points (one box test ends a walk);
+// deeper ones the box of a Fenwick block, so a walk down a long path skips far parts.
+constexpr uint32_t kFlatDepth = 64;
+// continuation_touches follows at most this many segments.
+constexpr uint32_t kLongContinuation = 4096;
+// The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
+// it stops with a raise in hand.
+constexpr uint64_t kBoundBudget = 256;
+// Raises at the third budget (without a new path or dead region) before that budget grows.
+constexpr uint32_t kLadder = 4;
+// simple_bound passes each of at most this many vertices at most once.
+constexpr size_t kConflicts = 4;
+// PartialPath::depth has 24 bits: a search that would go deeper stops with memory_limit.
+constexpr uint32_t kMaxDepth = (1u << 24) - 1;
+
+}  // namespace taut::detail
