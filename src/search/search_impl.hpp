@@ -1,9 +1,9 @@
 // search/search_impl.hpp: the query's state (Workspace::Impl) and the Search class, whose parts
-// live in this folder: connecting start and goal and the query's driver (find_paths.cpp), the
-// backward heuristic (heuristic.cpp), the partial-path tree's walks (partial_paths.cpp), the
-// constraint predicates (constraints.cpp), the simplicity-aware bound (bound.cpp), successor
-// generation (expand.hpp) and the two strategies (best_first.cpp, paper.cpp). The helpers every
-// loop calls are defined here, inline.
+// live in this folder: the query's driver (find_paths.cpp), connecting start and goal
+// (connect.cpp), the backward heuristic (heuristic.cpp), the partial-path tree's walks
+// (partial_paths.cpp), the constraint predicates (constraints.cpp), the simplicity-aware bound
+// (bound.cpp), successor generation (expand.hpp) and the two strategies (best_first.cpp,
+// paper.cpp). The helpers every loop calls are defined here, inline.
 #pragma once
 
 #include <algorithm>
