@@ -70,6 +70,7 @@ add_library(taut
   src/homotopy.cpp
   src/verify.cpp
   src/inflate.cpp
+  src/trajectory.cpp
   src/world_frame.cpp
   src/large_vector.cpp
   src/io/input_file.cpp
@@ -81,6 +82,7 @@ add_library(taut
   src/io/json.cpp
   src/io/svg.cpp
   src/io/replay.cpp
+  src/io/trajectory_json.cpp
 )
 add_library(taut::taut ALIAS taut)
 target_include_directories(taut PUBLIC

@@ -26,8 +26,10 @@
 #include "taut/io/movingai.hpp"
 #include "taut/io/replay.hpp"
 #include "taut/io/svg.hpp"
+#include "taut/io/trajectory_json.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
+#include "taut/trajectory.hpp"
 #include "taut/verify.hpp"
 #include "taut/world_frame.hpp"
 
@@ -409,6 +411,9 @@ struct PathsCommand {
   double svg_crop = 0;
   bool no_timing = false;
   long long first = -1;
+  // --smooth: a trajectory per path (docs/trajectories.md); cells, or metres with a ROS map.
+  bool smooth = false;
+  double clearance = 0, min_turn_radius = 0, sample_spacing = 0, max_speed = 0, max_accel = 0;
   CLI::App* cmd = nullptr;
 };
 
@@ -479,6 +484,58 @@ void add_paths_command(CLI::App& app, PathsCommand& c) {
   cmd->add_option("--first", c.first, "Batch mode: only the first N problems")->type_name("N");
   cmd->add_option("--tsv", c.tsv, "Batch mode: write the TSV rows to FILE instead of stdout")
       ->type_name("FILE");
+  cmd->add_flag("--smooth", c.smooth,
+                "A trajectory per path: clear by --clearance, turning radius at least "
+                "--min-turn-radius, in the path's class (docs/trajectories.md)");
+  cmd->add_option("--clearance", c.clearance,
+                  "--smooth: distance R kept from every occupied cell (cells; metres with a ROS "
+                  "map)")
+      ->type_name("R")
+      ->default_str("0");
+  cmd->add_option("--min-turn-radius", c.min_turn_radius,
+                  "--smooth: smallest turning radius RHO (cells; metres with a ROS map)")
+      ->type_name("RHO")
+      ->default_str("0");
+  cmd->add_option("--sample-spacing", c.sample_spacing,
+                  "--smooth: distance between samples along the curve (cells; metres with a ROS "
+                  "map; default 0.25 cells)")
+      ->type_name("D");
+  cmd->add_option("--max-speed", c.max_speed,
+                  "--smooth: time stamps from a trapezoidal profile with this top speed (cells/s; "
+                  "m/s with a ROS map)")
+      ->type_name("V");
+  cmd->add_option("--max-accel", c.max_accel,
+                  "--smooth: acceleration of the profile (cells/s^2; m/s^2 with a ROS map; needs "
+                  "--max-speed)")
+      ->type_name("A");
+}
+
+// The --smooth options in map units (cells): metres divided by the resolution on a ROS map.
+TrajectoryOptions trajectory_options(const PathsCommand& c, const io::LoadedMap* map) {
+  const double unit = map && map->frame ? 1 / map->frame->resolution : 1;
+  TrajectoryOptions o;
+  o.clearance = c.clearance * unit;
+  o.min_turn_radius = c.min_turn_radius * unit;
+  o.sample_spacing = c.cmd->count("--sample-spacing") ? c.sample_spacing * unit : 0.25;
+  o.max_speed = c.max_speed * unit;
+  o.max_accel = c.max_accel * unit;
+  return o;
+}
+
+void validate_smooth_usage(const PathsCommand& c, const io::LoadedMap* map) {
+  const char* smooth_only[] = {"--clearance", "--min-turn-radius", "--sample-spacing",
+                               "--max-speed", "--max-accel"};
+  for (const char* name : smooth_only)
+    if (!c.smooth && c.cmd->count(name)) throw UsageError(std::string(name) + " needs --smooth");
+  if (!c.smooth) return;
+  if (!c.scen.empty()) throw UsageError("--smooth answers one query: leave it out with --scen");
+  if (!map) return;  // the ranges are checked in cells, once the map says what a metre is
+  try {
+    validate(trajectory_options(c, map));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--smooth: ") + e.what() +
+                     (map && map->frame ? " (after converting metres to cells)" : ""));
+  }
 }
 
 AvoidRect parse_rect(const std::string& text) {
@@ -617,6 +674,7 @@ void validate_paths_usage(const PathsCommand& c) {
     if (c.cmd->count("--first") && c.first < 0)
       throw UsageError("--first must be at least 0, found " + std::to_string(c.first));
   }
+  validate_smooth_usage(c, nullptr);
   if (c.svg_graph && c.svg.empty()) throw UsageError("--svg-graph needs --svg FILE");
   if (c.cmd->count("--svg-crop")) {
     if (c.svg.empty()) throw UsageError("--svg-crop needs --svg FILE");
@@ -732,6 +790,7 @@ int run_paths(const PathsCommand& c) {
     check_end(map.grid, *goal, "--goal", map.path);
   }
   const std::vector<AvoidRect> avoid = avoid_cells(c.avoid, world, &map);
+  validate_smooth_usage(c, &map);
   const ObtainedGraph g = obtain_graph(map.grid, c.graph, map.path);
   if (!c.scen.empty()) return run_batch(c, map, g, avoid);
 
@@ -754,11 +813,18 @@ int run_paths(const PathsCommand& c) {
   a.include_timing = !c.no_timing;
   a.frame = map.frame;
   const QueryResult& r = a.result;
+  std::vector<Trajectory> smooth;
+  const TrajectoryOptions to = trajectory_options(c, &map);
+  if (c.smooth)
+    smooth = TrajectoryPlanner(map.grid, q.min_obstacle_cells)
+                 .plan_all(r.paths, to, c.graph.threads);
 
   if (!c.json.empty()) {
     const HomotopyWords words(map.grid);
     a.words = &words;
-    write_output(c.json, io::format_json(io::answer_to_json(a)) + "\n");
+    io::Json answer = io::answer_to_json(a);
+    if (c.smooth) io::add_trajectories(answer, smooth, to.sample_spacing, map.frame);
+    write_output(c.json, io::format_json(answer) + "\n");
     a.words = nullptr;
   }
   if (!c.svg.empty()) {
@@ -787,8 +853,8 @@ int run_paths(const PathsCommand& c) {
               << format("%.3f", r.stats.connect_ms + r.stats.search_ms) << " ms\n";
     if (!r.reachable) std::cout << "no path: the goal lies in another free region than the start\n";
     if (!r.paths.empty())
-      std::cout << (map.frame ? "rank  length      metres      bends\n"
-                              : "rank  length      bends\n");
+      std::cout << (map.frame ? "rank  length      metres      bends" : "rank  length      bends")
+                << (c.smooth ? "  trajectory\n" : "\n");
     for (size_t i = 0; i < r.paths.size(); ++i) {
       char line[128];
       const size_t bends = r.paths[i].points.size() >= 2 ? r.paths[i].points.size() - 2 : 0;
@@ -797,7 +863,18 @@ int run_paths(const PathsCommand& c) {
                       r.paths[i].length * map.frame->resolution, bends);
       else
         std::snprintf(line, sizeof line, "%-5zu %-11.4f %zu\n", i, r.paths[i].length, bends);
-      std::cout << line;
+      std::string text = line;
+      if (c.smooth) {
+        text.pop_back();
+        text.resize(std::max<size_t>(text.size(), map.frame ? 35 : 23), ' ');
+        const Trajectory& t = smooth[i];
+        text += t.feasible() ? format("%.4f", t.length) +
+                                   (map.frame ? format(" (%.4f m)", t.length * map.frame->resolution)
+                                              : std::string())
+                             : std::string("infeasible: ") + to_string(t.issue);
+        text += "\n";
+      }
+      std::cout << text;
     }
   }
   return r.paths.empty() ? kNoPath : kOk;

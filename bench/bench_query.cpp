@@ -14,6 +14,7 @@
 #include "bench_lib.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/search.hpp"
+#include "taut/trajectory.hpp"
 
 namespace {
 
@@ -64,6 +65,41 @@ BENCHMARK_CAPTURE(BM_BerlinPaperProblem, paper, taut::SearchKind::paper)
     ->Arg(320)
     ->Arg(400)
     ->Unit(benchmark::kMillisecond);
+
+// A trajectory per class (docs/trajectories.md): all 320 paths of the Berlin query, clearance
+// R = 1 and turning radius RHO = 2 cells, samples every 0.25 cells, on range(0) threads. The
+// paths are found once, outside the timing; the planner (rings, rays) is made once per map.
+void BM_BerlinTrajectories(benchmark::State& state) {
+  const taut::TangentGraph& g = graph_of("Berlin_1_256");
+  taut::QueryOptions opt;
+  opt.k = 320;
+  const taut::QueryResult r = taut::find_paths(g, {59, 72}, {109, 214}, opt);
+  const taut::TrajectoryPlanner planner(g.grid());
+  taut::TrajectoryOptions o;
+  o.clearance = 1;
+  o.min_turn_radius = 2;
+  o.sample_spacing = 0.25;
+  size_t infeasible = 0, samples = 0;
+  for (auto _ : state) {
+    const std::vector<taut::Trajectory> ts =
+        planner.plan_all(r.paths, o, unsigned(state.range(0)));
+    infeasible = 0;
+    samples = 0;
+    for (const taut::Trajectory& t : ts) {
+      infeasible += !t.feasible();
+      samples += t.samples.size();
+    }
+    benchmark::DoNotOptimize(ts.data());
+  }
+  state.counters["paths"] = double(r.paths.size());
+  state.counters["infeasible"] = double(infeasible);
+  state.counters["samples"] = double(samples);
+  // Seconds per trajectory (shown with an SI prefix: 44u is 44 microseconds).
+  state.counters["per_path"] = benchmark::Counter(
+      double(r.paths.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BerlinTrajectories)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The constraint machinery: the default query (every extra test compiled out) against the same
 // query with constraints that are set but never bind (so the same paths come out).

@@ -108,6 +108,56 @@ HomotopyWords::Word HomotopyWords::word(std::span<const Point> polyline) const {
   return w;
 }
 
+HomotopyWords::Word HomotopyWords::word_scaled(std::span<const Point> polyline,
+                                               int64_t scale) const {
+  Word w;
+  if (rays_.empty() || polyline.size() < 2) return w;
+  using Wide = __int128;
+  const Point d{1, -slope_};
+  auto wide_cross = [](Point a, Point b) { return Wide(a.x) * b.y - Wide(a.y) * b.x; };
+  auto wide_sign = [](Wide v) { return (v > 0) - (v < 0); };
+  struct Hit {
+    Wide key;
+    int32_t letter;
+  };
+  std::vector<Hit> hits;
+  const int64_t span = 2 * scale;  // one cell column in scaled units
+  for (size_t s = 1; s < polyline.size(); ++s) {
+    const Point a = polyline[s - 1], b = polyline[s];
+    if (a == b) continue;
+    const int64_t xmin = std::min(a.x, b.x), xmax = std::max(a.x, b.x);
+    const int64_t ymin = std::min(a.y, b.y);
+    // The ray of column c lies in scaled x [(2c+1) scale, (2c+2) scale) within the map; a
+    // column more on each side costs a test and keeps the bounds simple.
+    const int64_t c0 = std::max<int64_t>(0, floor_div(xmin, span) - 1);
+    const int64_t c1 = std::min<int64_t>(width_ - 1, floor_div(xmax, span));
+    const Wide along = wide_cross(d, b - a);
+    const Point ab = b - a;
+    const int dir = wide_sign(wide_cross(ab, d));
+    hits.clear();
+    for (int64_t c = c0; c <= c1; ++c)
+      for (uint32_t k = col_begin_[c]; k < col_begin_[c + 1]; ++k) {
+        const uint32_t i = col_rays_[k];
+        const Point p{rays_[i].x * scale, rays_[i].y * scale};
+        if (p.y <= ymin) break;  // this ray and the rest of the column start above the segment
+        const Wide sa = wide_cross(d, a - p), sb = wide_cross(d, b - p);
+        if ((sa < 0) == (sb < 0)) continue;  // same side; a point on the line is on the right
+        if (wide_sign(wide_cross(ab, a - p)) != dir) continue;  // meets the line below p
+        const int32_t letter = sa < 0 ? int32_t(i) + 1 : -(int32_t(i) + 1);
+        hits.push_back({along > 0 ? -sa : sa, letter});
+      }
+    if (hits.size() > 1)
+      std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.key < y.key; });
+    for (const Hit& h : hits) {
+      if (!w.empty() && w.back() == -h.letter)
+        w.pop_back();
+      else
+        w.push_back(h.letter);
+    }
+  }
+  return w;
+}
+
 std::string HomotopyWords::signature(std::span<const Point> polyline) const {
   if (polyline.size() < 2) return {};
   // The loop from the goal: straight back to the start, then the path.

@@ -24,6 +24,7 @@ set(TAUT_TESTS
   test_ros_map
   test_map_loader
   test_limits
+  test_trajectory
 )
 foreach(t IN LISTS TAUT_TESTS)
   add_executable(${t} ${t}.cpp)

@@ -49,6 +49,13 @@ class HomotopyWords {
   void append_segment(Word& w, Point a, Point b) const;
   /// The reduced word of a polyline.
   Word word(std::span<const Point> polyline) const;
+  /// @brief The reduced word of a polyline on a finer lattice: its points are in doubled
+  /// coordinates times `scale` (1 <= scale <= 2^20), inside the map, none on an obstacle's
+  /// representative point. Equal to word() for scale 1 and the same rays. A point may lie on a
+  /// ray's line: it counts as lying on the ray's right (a fixed symbolic perturbation of each
+  /// point), so the crossings of consecutive segments stay consistent. Used for sampled curves
+  /// (trajectory.hpp); exact, on 128-bit integers.
+  Word word_scaled(std::span<const Point> polyline, int64_t scale) const;
   /// Same homotopy class, for two paths with the same end points.
   static bool same_class(const Word& a, const Word& b) { return a == b; }
 
