@@ -5,6 +5,7 @@
 // lengths on hand-made maps, and classes that must be reported infeasible.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -123,7 +124,6 @@ Checked check_all(const Grid& g, const std::vector<Path>& paths, const Trajector
     EXPECT_EQ(t.taut_length, paths[i].length);
     if (!t.feasible()) {
       ++c.infeasible;
-      if (getenv("TRAJ_DEBUG")) std::printf("%zu %s %s\n", i, to_string(t.issue), t.detail.c_str());
       EXPECT_FALSE(t.detail.empty());
       EXPECT_TRUE(t.samples.empty());
       continue;
@@ -195,6 +195,205 @@ std::vector<Path> query(const Grid& g, Cell s, Cell goal, int k) {
   QueryOptions q;
   q.k = k;
   return find_paths(graph, s, goal, q).paths;
+}
+
+// The documented margin: R' = R + s^2 / (8 rho0) + 4 * 2^-20, rho0 = max(RHO, R/2 +
+// sqrt(R^2/4 + s^2/8)); circles have radius max(RHO, R').
+double margin_of(const TrajectoryOptions& o) {
+  const double R = o.clearance, s = o.sample_spacing;
+  const double rho0 = std::max(o.min_turn_radius, 0.5 * R + std::sqrt(0.25 * R * R + s * s / 8));
+  return s * s / (8 * rho0) + 4.0 / (1 << 20);
+}
+
+// Length of the curve from S around a circle (centre c, radius r, turning towards positive
+// cross products when side is +1) to G: the tangent from S, whose direction is c - S turned
+// by asin(r / |c - S|) away from the centre, the arc, and the tangent to G, whose direction is
+// G - c turned by asin(r / |G - c|) the other way; the arc turns by the angle between them.
+double around_circle(V S, V c, double r, V G, int side) {
+  const double d1 = std::hypot(S.x - c.x, S.y - c.y), d2 = std::hypot(G.x - c.x, G.y - c.y);
+  auto turned = [](double x, double y, double a) {
+    return V{std::cos(a) * x - std::sin(a) * y, std::sin(a) * x + std::cos(a) * y};
+  };
+  const V t1 = turned((c.x - S.x) / d1, (c.y - S.y) / d1, -side * std::asin(r / d1));
+  const V t2 = turned((G.x - c.x) / d2, (G.y - c.y) / d2, side * std::asin(r / d2));
+  double sweep = side * std::atan2(t1.x * t2.y - t1.y * t2.x, t1.x * t2.x + t1.y * t2.y);
+  if (sweep < 0) sweep += 2 * std::numbers::pi;
+  return std::sqrt(d1 * d1 - r * r) + std::sqrt(d2 * d2 - r * r) + r * sweep;
+}
+
+// A 3x3 block, cells 5..7 in both axes, of a 12x12 map.
+Grid block_map() {
+  std::vector<std::string> rows(12, std::string(12, '.'));
+  for (int y = 5; y <= 7; ++y)
+    for (int x = 5; x <= 7; ++x) rows[y][x] = '@';
+  return test::grid_from_rows(rows);
+}
+
+// The shortest path from (1,1) to (10,6) bends once, at the block's corner (8,5): its curve is
+// the tangent from the start, an arc around the corner, the tangent to the goal. Worked out:
+// with RHO <= R' the circle is centred on the corner with radius R'; with RHO > R' its centre
+// lies (RHO - R') from the corner along the bisector of the turn, into the block.
+TEST(Trajectory, OneBendHasTheWorkedOutLength) {
+  const Grid g = block_map();
+  const std::vector<Path> paths = query(g, {1, 1}, {10, 6}, 3);
+  ASSERT_FALSE(paths.empty());
+  ASSERT_EQ(paths[0].points.size(), 3u);
+  ASSERT_EQ(paths[0].points[1], (Point{16, 10}));
+  const TrajectoryPlanner planner(g);
+  const V S{1.5, 1.5}, v{8, 5}, G{10.5, 6.5};
+  for (const double rho : {0.0, 0.3, 1.5, 2.5}) {
+    TrajectoryOptions o;
+    o.clearance = 0.5;
+    o.min_turn_radius = rho;
+    o.sample_spacing = 0.1;
+    const Trajectory t = planner.plan(paths[0], o);
+    ASSERT_TRUE(t.feasible()) << t.detail;
+    EXPECT_EQ(t.arcs, 1u);
+    const double Rp = o.clearance + margin_of(o), r = std::max(rho, Rp);
+    const double ux = (S.x - v.x) / std::hypot(S.x - v.x, S.y - v.y) +
+                      (G.x - v.x) / std::hypot(G.x - v.x, G.y - v.y);
+    const double uy = (S.y - v.y) / std::hypot(S.x - v.x, S.y - v.y) +
+                      (G.y - v.y) / std::hypot(G.x - v.x, G.y - v.y);
+    const double un = std::hypot(ux, uy);
+    const V c{v.x + (r - Rp) * ux / un, v.y + (r - Rp) * uy / un};
+    const int side = (v.x - S.x) * (G.y - v.y) - (v.y - S.y) * (G.x - v.x) > 0 ? 1 : -1;
+    EXPECT_NEAR(t.length, around_circle(S, c, r, G, side), 1e-9) << "RHO " << rho;
+    EXPECT_GT(t.length, paths[0].length);
+    // Every check, with the clearance measured to every occupied square of the map.
+    const Checked k = check_all(g, {paths[0]}, o, true);
+    EXPECT_EQ(k.feasible, 1u);
+  }
+}
+
+// A wall across a 12x9 map in column 6, rows 0..6, with a one-cell slot in row 3: the class
+// through the slot passes a gap of one cell.
+Grid slot_map() {
+  std::vector<std::string> rows(9, std::string(12, '.'));
+  for (int y = 0; y <= 6; ++y)
+    if (y != 3) rows[y][6] = '@';
+  return test::grid_from_rows(rows);
+}
+
+TEST(Trajectory, ClassThroughANarrowGapIsInfeasibleOthersAreNot) {
+  const Grid g = slot_map();
+  const std::vector<Path> paths = query(g, {2, 3}, {10, 3}, 4);
+  ASSERT_GE(paths.size(), 2u);
+  ASSERT_EQ(paths[0].points.size(), 2u);  // straight through the slot
+  TrajectoryOptions o;
+  o.clearance = 0.6;  // the slot is 1 wide: it needs 1.2
+  o.sample_spacing = 0.1;
+  const TrajectoryPlanner planner(g);
+  const std::vector<Trajectory> ts = planner.plan_all(paths, o, 1);
+  EXPECT_EQ(ts[0].issue, TrajectoryIssue::gap_too_narrow) << ts[0].detail;
+  EXPECT_TRUE(ts[0].samples.empty());
+  // Below the wall's lower part (rows 4..6) the passage is two cells wide: it fits.
+  bool below = false;
+  for (size_t i = 1; i < paths.size(); ++i) below = below || ts[i].feasible();
+  EXPECT_TRUE(below);
+  const Checked c = check_all(g, paths, o, true);
+  EXPECT_GE(c.feasible, 1u);
+  EXPECT_GE(c.infeasible, 1u);
+}
+
+TEST(Trajectory, UTurnTighterThanTheRadiusIsInfeasibleTheStraightClassIsNot) {
+  const Grid g = slot_map();
+  const std::vector<Path> paths = query(g, {2, 3}, {10, 3}, 4);
+  TrajectoryOptions o;
+  o.clearance = 0.3;
+  o.min_turn_radius = 3;  // a U-turn of radius 3 needs 6 cells; below the wall there are 2
+  o.sample_spacing = 0.1;
+  const TrajectoryPlanner planner(g);
+  const std::vector<Trajectory> ts = planner.plan_all(paths, o, 2);
+  EXPECT_TRUE(ts[0].feasible()) << ts[0].detail;  // straight: no turn at all
+  EXPECT_NEAR(ts[0].length, 8, 1e-12);
+  size_t tight = 0;
+  for (size_t i = 1; i < ts.size(); ++i) tight += ts[i].issue == TrajectoryIssue::turn_too_tight;
+  EXPECT_GE(tight, 1u);
+  check_all(g, paths, o, true);
+}
+
+TEST(Trajectory, EndsCloserThanTheClearanceAreReported) {
+  const Grid g = slot_map();
+  const std::vector<Path> paths = query(g, {5, 2}, {10, 3}, 2);  // start beside the wall
+  ASSERT_FALSE(paths.empty());
+  TrajectoryOptions o;
+  o.clearance = 0.6;
+  const TrajectoryPlanner planner(g);
+  EXPECT_EQ(planner.plan(paths[0], o).issue, TrajectoryIssue::start_too_close);
+  std::vector<Path> back = paths;
+  for (Path& p : back) std::reverse(p.points.begin(), p.points.end());
+  EXPECT_EQ(planner.plan(back[0], o).issue, TrajectoryIssue::goal_too_close);
+  o.clearance = 0.4;
+  EXPECT_TRUE(planner.plan(paths[0], o).feasible());
+}
+
+TEST(Trajectory, ThreadsDoNotChangeTheAnswer) {
+  const Grid g = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
+  const std::vector<Path> paths = query(g, {59, 72}, {109, 214}, 60);
+  TrajectoryOptions o;
+  o.clearance = 0.25;
+  o.min_turn_radius = 1;
+  const TrajectoryPlanner planner(g);
+  const std::vector<Trajectory> a = planner.plan_all(paths, o, 1), b = planner.plan_all(paths, o, 3);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].issue, b[i].issue);
+    EXPECT_EQ(a[i].length, b[i].length);
+    ASSERT_EQ(a[i].samples.size(), b[i].samples.size());
+    for (size_t k = 0; k < a[i].samples.size(); ++k) {
+      EXPECT_EQ(a[i].samples[k].x, b[i].samples[k].x);
+      EXPECT_EQ(a[i].samples[k].y, b[i].samples[k].y);
+    }
+  }
+}
+
+TEST(Trajectory, OptionsOutOfRangeAreRefused) {
+  const TrajectoryPlanner planner(block_map());
+  const Path p{{{3, 3}, {5, 3}}, 1, 0};
+  auto bad = [&](auto change) {
+    TrajectoryOptions o;
+    change(o);
+    EXPECT_THROW(planner.plan(p, o), std::invalid_argument);
+  };
+  bad([](TrajectoryOptions& o) { o.clearance = -1; });
+  bad([](TrajectoryOptions& o) { o.clearance = std::nan(""); });
+  bad([](TrajectoryOptions& o) { o.min_turn_radius = 1e9; });
+  bad([](TrajectoryOptions& o) { o.sample_spacing = 0; });
+  bad([](TrajectoryOptions& o) { o.sample_spacing = 17; });
+  bad([](TrajectoryOptions& o) { o.max_accel = 1; });  // without a speed
+  bad([](TrajectoryOptions& o) { o.max_speed = INFINITY; });
+}
+
+// The crossing word of a polyline on a finer lattice equals its word.
+TEST(Trajectory, ScaledWordsEqualWords) {
+  const Grid g = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
+  const std::vector<Path> paths = query(g, {59, 72}, {109, 214}, 50);
+  const HomotopyWords h(g);
+  for (const Path& p : paths)
+    for (const int64_t scale : {int64_t{1}, int64_t{3}, int64_t{1} << 19}) {
+      std::vector<Point> fine;
+      for (const Point& q : p.points) fine.push_back({q.x * scale, q.y * scale});
+      EXPECT_EQ(h.word_scaled(fine, scale), h.word(p.points));
+    }
+}
+
+// A real ROS map (data/ros/depot.yaml, 0.05 m cells), in metres: R = 0.2 m, RHO = 0.3 m.
+TEST(Trajectory, RosDepotMapAllChecksHold) {
+  const io::LoadedMap map = io::load_map(std::string(TAUT_DATA_DIR) + "/ros/depot.yaml");
+  ASSERT_TRUE(map.frame.has_value());
+  const double res = map.frame->resolution;
+  const std::vector<Path> paths = query(map.grid, map.frame->to_cell(2, 2),
+                                        map.frame->to_cell(28, 13), 20);
+  ASSERT_EQ(paths.size(), 20u);
+  TrajectoryOptions o;
+  o.clearance = 0.2 / res;
+  o.min_turn_radius = 0.3 / res;
+  o.sample_spacing = 0.05 / res;
+  o.max_speed = 1 / res;
+  o.max_accel = 0.5 / res;
+  const Checked c = check_all(map.grid, paths, o, false);
+  std::printf("depot: %zu feasible, %zu infeasible\n", c.feasible, c.infeasible);
+  EXPECT_GE(c.feasible, 5u);
 }
 
 // The benchmark's problem: Berlin_1_256 (59,72) -> (109,214), 320 classes, R = 1, RHO = 2.
