@@ -854,6 +854,104 @@ class Replay(Base):
         self.assertGreaterEqual(float(rows[1].split("\t")[5]), 0.0)
 
 
+def read_movingai(path):
+    with open(path) as f:
+        lines = f.read().split("\n")
+    h, w = int(lines[1].split()[1]), int(lines[2].split()[1])
+    return [[c in "@OTW" for c in row[:w]] for row in lines[4:4 + h]]
+
+
+def segment_square(a, b, x, y):
+    """Distance from segment ab to the closed square [x, x+1] x [y, y+1] (floating point):
+    sampled finely along the segment, exact enough for a check at 1e-4."""
+    best = 1e300
+    n = 16
+    for i in range(n + 1):
+        px = a[0] + (b[0] - a[0]) * i / n
+        py = a[1] + (b[1] - a[1]) * i / n
+        dx = max(x - px, 0, px - x - 1)
+        dy = max(y - py, 0, py - y - 1)
+        best = min(best, (dx * dx + dy * dy) ** 0.5)
+    return best
+
+
+class Smooth(Base):
+    """--smooth: a trajectory per path, rechecked here from the JSON alone."""
+
+    def answer(self, *args):
+        out = self.path("a.json")
+        rc, stdout, err = run("paths", *args, "--json", out)
+        self.assertEqual(rc, 0, err)
+        with open(out) as f:
+            return json.load(f), stdout
+
+    def test_berlin_trajectories_keep_clear_and_smooth(self):
+        R, rho = 0.25, 1.0
+        a, stdout = self.answer(BERLIN, "--start", "59,72", "--goal", "109,214", "-k", "6",
+                                "--smooth", "--clearance", R, "--min-turn-radius", rho,
+                                "--sample-spacing", "0.2", "--max-speed", "2", "--max-accel", "1")
+        self.assertIn("trajectory", stdout)
+        blocked = read_movingai(BERLIN)
+        feasible = 0
+        for p in a["paths"]:
+            t = p["trajectory"]
+            self.assertEqual(list(t)[:8], ["status", "reason", "detail", "length", "taut_length",
+                                           "arcs", "spacing", "points"])
+            self.assertEqual(t["taut_length"], round(p["length"], 9))
+            if t["status"] != "ok":
+                self.assertTrue(t["reason"] and t["detail"])
+                self.assertEqual(t["points"], [])
+                continue
+            feasible += 1
+            pts = t["points"]
+            self.assertEqual(pts[0], p["waypoints"][0])
+            self.assertEqual(pts[-1], p["waypoints"][-1])
+            n = len(pts)
+            for key in ("heading", "curvature", "s", "time", "speed"):
+                self.assertEqual(len(t[key]), n, key)
+            self.assertTrue(all(abs(k) <= 1 / rho + 1e-9 for k in t["curvature"]))
+            self.assertTrue(all(t["time"][i] <= t["time"][i + 1] for i in range(n - 1)))
+            self.assertTrue(all(0 <= v <= 2 for v in t["speed"]))
+            self.assertEqual((t["speed"][0], t["speed"][-1]), (0, 0))
+            self.assertGreaterEqual(t["length"], p["length"])
+            # Clearance from the JSON's points (rounded to 1e-6) to every occupied square near.
+            for i in range(n - 1):
+                a0, b0 = pts[i], pts[i + 1]
+                for y in range(int(min(a0[1], b0[1])) - 2, int(max(a0[1], b0[1])) + 3):
+                    for x in range(int(min(a0[0], b0[0])) - 2, int(max(a0[0], b0[0])) + 3):
+                        if blocked[y][x]:
+                            self.assertGreaterEqual(segment_square(a0, b0, x, y), R - 1e-5)
+        self.assertGreaterEqual(feasible, 4)
+
+    def test_ros_map_in_metres(self):
+        a, _ = self.answer(ros("depot.yaml"), "--frame", "world", "--start", "2,2", "--goal",
+                           "28,13", "-k", "4", "--smooth", "--clearance", "0.2",
+                           "--min-turn-radius", "0.3", "--sample-spacing", "0.05")
+        res, height = a["frame"]["resolution"], a["map"]["height"]
+        ok = 0
+        for p in a["paths"]:
+            t, w = p["trajectory"], p["trajectory_world"]
+            if t["status"] != "ok":
+                self.assertIsNone(w)
+                continue
+            ok += 1
+            self.assertEqual(t["spacing"], 0.05 / res)
+            self.assertAlmostEqual(w["length"], t["length"] * res, places=8)
+            for (x, y), (wx, wy) in zip(t["points"], w["points"]):  # origin 0, yaw 0
+                self.assertAlmostEqual(wx, x * res, places=6)
+                self.assertAlmostEqual(wy, (height - y) * res, places=6)
+            self.assertTrue(all(abs(k) <= 1 / 0.3 + 1e-6 for k in w["curvature"]))
+        self.assertGreaterEqual(ok, 1)
+
+    def test_infeasible_class_is_reported_and_the_rest_answered(self):
+        # Clearance 1 on Berlin: the shortest class squeezes through a gap under 2 cells.
+        a, stdout = self.answer(BERLIN, "--start", "59,72", "--goal", "109,214", "-k", "20",
+                                "--smooth", "--clearance", "1", "--min-turn-radius", "2")
+        t = a["paths"][0]["trajectory"]
+        self.assertEqual((t["status"], t["reason"]), ("infeasible", "gap_too_narrow"))
+        self.assertIn("infeasible: gap_too_narrow", stdout)
+        self.assertTrue(any(p["trajectory"]["status"] == "ok" for p in a["paths"]))
+
 def main():
     global TAUT, SRC, BERLIN, BLOCK, WALL
     if len(sys.argv) < 3:

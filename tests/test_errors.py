@@ -623,6 +623,16 @@ CASES = [
     u("`--svg-crop` negative", Q + ["--svg", "a.svg", "--svg-crop=-1"],
       "taut: --svg-crop must be a margin of 0 to 1e6 (cells, or metres with --frame world), "
       "found -1"),
+    u("trajectory option without `--smooth`", Q + ["--clearance", "1"],
+      "taut: --clearance needs --smooth"),
+    u("trajectory clearance negative", Q + ["--smooth", "--clearance", "-1"],
+      "taut: --smooth: trajectory clearance must be in [0, 1024] cells, found -1"),
+    u("trajectory sample spacing zero", Q + ["--smooth", "--sample-spacing", "0"],
+      "taut: --smooth: trajectory sample spacing must be in [1/1024, 16] cells, found 0"),
+    u("trajectory acceleration without a speed", Q + ["--smooth", "--max-accel", "1"],
+      "taut: --smooth: a trajectory maximum acceleration needs a maximum speed"),
+    u("`--smooth` with `--scen`", ["paths", "block.map", "--scen", "s.scen", "--smooth"],
+      "taut: --smooth answers one query: leave it out with --scen"),
 
     # ---- replay files ----
     rp("unknown command", "0 query 0,2 6,2\n1 blok 3,3\n",
