@@ -28,6 +28,7 @@
 #include "taut/io/map_loader.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
+#include "taut/trajectory.hpp"
 #include "taut/world_frame.hpp"
 
 namespace py = pybind11;
@@ -612,6 +613,112 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
   return out;
 }
 
+// ---- trajectories (Graph.smooth; docs/trajectories.md) ----
+
+struct PyTrajectory {
+  std::string status, reason, detail;
+  double length = 0, taut_length = 0;
+  size_t arcs = 0;
+  py::array_t<double> points, heading, curvature, s;
+  py::object time, speed, points_world;  // None without time stamps or a world frame
+  double duration = 0;
+};
+
+py::array_t<double> column(const std::vector<TrajectorySample>& v,
+                           double TrajectorySample::*field) {
+  py::array_t<double> a(py::ssize_t(v.size()));
+  auto r = a.mutable_unchecked<1>();
+  for (size_t i = 0; i < v.size(); ++i) r(py::ssize_t(i)) = v[i].*field;
+  return a;
+}
+
+py::object make_trajectory(const Trajectory& t, const WorldFrame* frame) {
+  PyTrajectory p;
+  p.status = t.feasible() ? "ok" : "infeasible";
+  p.reason = t.feasible() ? "" : to_string(t.issue);
+  p.detail = t.detail;
+  p.length = t.length;
+  p.taut_length = t.taut_length;
+  p.arcs = t.arcs;
+  p.points = py::array_t<double>({py::ssize_t(t.samples.size()), py::ssize_t(2)});
+  auto r = p.points.mutable_unchecked<2>();
+  for (size_t i = 0; i < t.samples.size(); ++i) {
+    r(py::ssize_t(i), 0) = t.samples[i].x;
+    r(py::ssize_t(i), 1) = t.samples[i].y;
+  }
+  p.heading = column(t.samples, &TrajectorySample::heading);
+  p.curvature = column(t.samples, &TrajectorySample::curvature);
+  p.s = column(t.samples, &TrajectorySample::s);
+  p.time = t.timed ? py::object(column(t.samples, &TrajectorySample::t)) : py::none();
+  p.speed = t.timed ? py::object(column(t.samples, &TrajectorySample::speed)) : py::none();
+  p.duration = t.duration;
+  if (frame) {
+    py::array_t<double> w({py::ssize_t(t.samples.size()), py::ssize_t(2)});
+    auto q = w.mutable_unchecked<2>();
+    for (size_t i = 0; i < t.samples.size(); ++i) {
+      const WorldPoint m = frame->to_world(t.samples[i].x, t.samples[i].y);
+      q(py::ssize_t(i), 0) = m.x;
+      q(py::ssize_t(i), 1) = m.y;
+    }
+    p.points_world = w;
+  } else {
+    p.points_world = py::none();
+  }
+  return py::cast(std::move(p));
+}
+
+// A taut.Path back in doubled coordinates (its waypoints are corners and centres: exact).
+Path path_arg(const py::handle& obj, size_t index) {
+  if (!py::isinstance<PyPath>(obj))
+    throw py::type_error("paths[" + std::to_string(index) + "] must be a taut.Path, got " +
+                         repr_text(py::reinterpret_borrow<py::object>(obj)));
+  const PyPath& pp = obj.cast<const PyPath&>();
+  const auto w = pp.waypoints.unchecked<2>();
+  Path p;
+  p.length = pp.length;
+  for (py::ssize_t i = 0; i < w.shape(0); ++i)
+    p.points.push_back({std::llround(w(i, 0) * 2), std::llround(w(i, 1) * 2)});
+  return p;
+}
+
+py::list smooth(const PyGraph& g, const py::object& paths, double clearance,
+                double min_turn_radius, std::optional<double> sample_spacing, double max_speed,
+                double max_accel, const std::string& frame, double min_obstacle, int threads) {
+  if (frame != "grid" && frame != "world")
+    throw py::value_error("frame must be 'grid' or 'world', got '" + frame + "'");
+  const WorldFrame* world = g.map && g.map->frame ? &*g.map->frame : nullptr;
+  if (frame == "world" && !world)
+    throw py::value_error("frame='world' needs a map with a world frame (a ROS map)");
+  if (threads < 0)
+    throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
+  const double unit = frame == "world" ? 1 / world->resolution : 1;
+  TrajectoryOptions o;
+  o.clearance = clearance * unit;
+  o.min_turn_radius = min_turn_radius * unit;
+  o.sample_spacing = sample_spacing ? *sample_spacing * unit : 0.25;
+  o.max_speed = max_speed * unit;
+  o.max_accel = max_accel * unit;
+  try {
+    validate(o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string(e.what()) + (frame == "world" ? " (from metres)" : ""));
+  }
+  std::vector<Path> list;
+  for (const py::handle item : paths) list.push_back(path_arg(item, list.size()));
+  const double min_cells =
+      frame == "world" ? min_obstacle / (world->resolution * world->resolution) : min_obstacle;
+  std::vector<Trajectory> ts;
+  {
+    py::gil_scoped_release release;
+    const TrajectoryPlanner planner(g.graph->grid(),
+                                    min_cells >= 1e15 ? size_t{1} << 50 : size_t(std::ceil(min_cells)));
+    ts = planner.plan_all(list, o, unsigned(threads));
+  }
+  py::list out;
+  for (const Trajectory& t : ts) out.append(make_trajectory(t, world));
+  return out;
+}
+
 io::UnknownCells unknown_arg(const std::string& s) {
   if (s == "blocked") return io::UnknownCells::blocked;
   if (s == "free") return io::UnknownCells::free;
@@ -993,6 +1100,34 @@ PYBIND11_MODULE(_taut, m) {
           "iterates over the paths, shortest first")
       .def("__repr__", &result_repr);
 
+  py::class_<PyTrajectory>(m, "Trajectory",
+                           "A smooth curve for one path (Graph.smooth), or why its class has none.\n"
+                           "Arrays are float64 numpy arrays, one row per sample, in map units.")
+      .def_readonly("status", &PyTrajectory::status, "'ok' or 'infeasible'")
+      .def_readonly("reason", &PyTrajectory::reason,
+                    "'' when ok, else 'start_too_close', 'goal_too_close', 'turn_too_tight',\n"
+                    "'gap_too_narrow' or 'class_changed'")
+      .def_readonly("detail", &PyTrajectory::detail, "where and why, when infeasible")
+      .def_readonly("length", &PyTrajectory::length, "length of the curve (map units)")
+      .def_readonly("taut_length", &PyTrajectory::taut_length, "length of its taut path")
+      .def_readonly("arcs", &PyTrajectory::arcs, "arcs in the curve")
+      .def_readonly("points", &PyTrajectory::points, "N x 2 samples (x, y), map units")
+      .def_readonly("points_world", &PyTrajectory::points_world,
+                    "N x 2 samples in metres with a world frame, else None")
+      .def_readonly("heading", &PyTrajectory::heading, "N headings, atan2(dy, dx) in map units")
+      .def_readonly("curvature", &PyTrajectory::curvature,
+                    "N signed curvatures (1/map unit; positive where the heading increases)")
+      .def_readonly("s", &PyTrajectory::s, "N arc lengths from the start (map units)")
+      .def_readonly("time", &PyTrajectory::time, "N seconds, with max_speed; else None")
+      .def_readonly("speed", &PyTrajectory::speed, "N speeds (map units/s), with max_speed")
+      .def_readonly("duration", &PyTrajectory::duration, "seconds, with max_speed")
+      .def("__len__", [](const PyTrajectory& t) { return t.points.shape(0); }, "samples")
+      .def("__repr__", [](const PyTrajectory& t) {
+        return t.status == "ok" ? "<taut.Trajectory ok, length " + std::to_string(t.length) + ", " +
+                                      std::to_string(t.points.shape(0)) + " samples>"
+                                : "<taut.Trajectory infeasible: " + t.reason + ">";
+      });
+
   py::class_<PyGraph> graph_class(m, "Graph",
                       "The tangent graph of a map (taut.build_graph, taut.load_graph): immutable,\n"
                       "shareable between threads; answers queries with find_paths. Pickles\n"
@@ -1046,6 +1181,17 @@ PYBIND11_MODULE(_taut, m) {
            "or 'memory_limit'. Ctrl-C interrupts a search run from the main thread within\n"
            "about 20 ms (KeyboardInterrupt). The GIL is released while searching. Bad\n"
            "arguments raise ValueError (out of range, a blocked or outside cell) or TypeError.")
+      .def("smooth", &smooth, py::arg("paths"), py::kw_only(), py::arg("clearance") = 0.0,
+           py::arg("min_turn_radius") = 0.0, py::arg("sample_spacing") = py::none(),
+           py::arg("max_speed") = 0.0, py::arg("max_accel") = 0.0, py::arg("frame") = "grid",
+           py::arg("min_obstacle") = 0.0, py::arg("threads") = 1,
+           "A taut.Trajectory per path (a Result, or a sequence of taut.Path), in order, as\n"
+           "taut paths --smooth (docs/trajectories.md): clear of every occupied cell by\n"
+           "clearance, turning radius at least min_turn_radius, in the path's class, samples\n"
+           "every sample_spacing along the curve (None: 0.25 cells), time stamps from a\n"
+           "trapezoidal profile with max_speed (and max_accel). In cells; with frame='world'\n"
+           "in metres (m/s, m/s^2). min_obstacle: as given to find_paths, for the class check.\n"
+           "threads: 1 by default, 0 for all cores; the GIL is released meanwhile.")
       .def("__repr__",
            [](const PyGraph& g) {
              return "<taut.Graph " + std::to_string(g.graph->node_count()) + " nodes, " +

@@ -611,3 +611,63 @@ def test_min_obstacle_merges_classes_around_small_obstacles(berlin):
     assert [p.signature for p in one] == [full[0].signature]
     with pytest.raises(ValueError, match="min_obstacle"):
         graph.find_paths((59, 72), (109, 214), min_obstacle=-1)
+
+
+def test_smooth_same_trajectories_as_cli(berlin):
+    g = berlin[1]
+    result = g.find_paths((59, 72), (109, 214), k=8)
+    ts = g.smooth(result, clearance=0.25, min_turn_radius=1, sample_spacing=0.2, max_speed=2,
+                  max_accel=1)
+    answer = cli_answer(BERLIN, (59, 72), (109, 214), 8,
+                        extra=("--smooth", "--clearance", "0.25", "--min-turn-radius", "1",
+                               "--sample-spacing", "0.2", "--max-speed", "2", "--max-accel",
+                               "1"))
+    assert len(ts) == len(answer["paths"]) == 8
+    for t, p in zip(ts, answer["paths"]):
+        want = p["trajectory"]
+        assert t.status == want["status"]
+        assert t.reason == (want["reason"] or "")
+        assert abs(t.length - want["length"]) < 1e-8
+        assert t.taut_length == pytest.approx(p["length"], abs=1e-9)
+        if t.status != "ok":
+            assert len(t) == 0
+            continue
+        assert isinstance(t.points, np.ndarray) and t.points.shape == (len(want["points"]), 2)
+        assert np.abs(t.points - np.array(want["points"])).max() <= 1e-6
+        assert np.abs(t.curvature).max() <= 1 + 1e-12
+        assert np.all(np.diff(t.time) >= 0) and t.duration == pytest.approx(want["duration"])
+        assert t.points_world is None
+    # The same from a list of paths, on two threads.
+    again = g.smooth(list(result), clearance=0.25, min_turn_radius=1, sample_spacing=0.2,
+                     threads=2)
+    assert [a.length for a in again] == [t.length for t in ts]
+    assert again[0].time is None
+
+
+def test_smooth_in_metres_on_a_ros_map(office):
+    g = office[1]
+    result = g.find_paths((2, 6), (30, 20), k=4)
+    ts = g.smooth(result, clearance=0.1, min_turn_radius=0.1, sample_spacing=0.05, frame="world")
+    assert any(t.status == "ok" for t in ts)
+    res = g.map.frame.resolution
+    for t in ts:
+        if t.status == "ok":
+            assert t.points_world.shape == t.points.shape
+            step = np.hypot(*np.diff(t.points, axis=0).T)
+            assert step.max() <= 0.05 / res + 1e-6
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(clearance=-1), ValueError, "clearance must be in [0, 1024]"),
+    (dict(sample_spacing=0), ValueError, "sample spacing must be in"),
+    (dict(max_accel=1), ValueError, "needs a maximum speed"),
+    (dict(frame="world"), ValueError, "needs a map with a world frame"),
+    (dict(threads=-1), ValueError, "threads must be >= 0"),
+])
+def test_smooth_bad_arguments_raise(berlin, kwargs, error, message):
+    g = berlin[1]
+    result = g.find_paths((59, 72), (109, 214), k=1)
+    with pytest.raises(error, match=re.escape(message)):
+        g.smooth(result, **kwargs)
+    with pytest.raises(TypeError, match="must be a taut.Path"):
+        g.smooth([1, 2])
