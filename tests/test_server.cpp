@@ -22,6 +22,7 @@
 #include "taut/io/map_loader.hpp"
 #include "taut/io/movingai.hpp"
 #include "taut/search.hpp"
+#include "taut/trajectory.hpp"
 #include "viewer/server.hpp"
 #include "viewer/server_http.hpp"
 
@@ -361,6 +362,36 @@ TEST(Server, ConstraintsReachTheSearch) {
   ASSERT_EQ(turned["paths"].size(), direct.paths.size());
   for (size_t i = 0; i < direct.paths.size(); ++i)
     EXPECT_EQ(turned["paths"][i]["length"].get<double>(), direct.paths[i].length);
+}
+
+// smooth=1: the answer of taut paths --smooth, a trajectory per path, the same as the library's.
+TEST(Server, TrajectoriesOnRequest) {
+  Running run(berlin(), "Berlin_1_256.map");
+  auto c = run.client();
+  const Json j = get_json(
+      c, "/api/paths?start=59,72&goal=109,214&k=5&smooth=1&clearance=0.25&min_turn_radius=1", 200);
+  QueryOptions q;
+  q.k = 5;
+  const QueryResult direct = find_paths(*berlin(), {59, 72}, {109, 214}, q);
+  TrajectoryOptions o;
+  o.clearance = 0.25;
+  o.min_turn_radius = 1;
+  const std::vector<Trajectory> ts = TrajectoryPlanner(berlin()->grid()).plan_all(direct.paths, o);
+  ASSERT_EQ(j["paths"].size(), ts.size());
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const Json& t = j["paths"][i]["trajectory"];
+    EXPECT_EQ(t["status"], ts[i].feasible() ? "ok" : "infeasible");
+    EXPECT_NEAR(t["length"].get<double>(), ts[i].length, 1e-9);
+    EXPECT_EQ(t["points"].size(), ts[i].samples.size());
+  }
+  EXPECT_FALSE(get_json(c, "/api/paths?start=59,72&goal=109,214&k=1", 200)["paths"][0].contains(
+      "trajectory"));
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&clearance=1").find("needs smooth=1"),
+            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&clearance=-1").find("clearance"),
+            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=2").find("smooth must be 0 or 1"),
+            std::string::npos);
 }
 
 TEST(Server, UnreachableGoalIsANormalAnswer) {

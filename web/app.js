@@ -21,6 +21,7 @@
     graph: null,        // /api/graph
     graphPath: null,    // Path2D of its segments, in cell units
     showGraph: false,
+    showTrajectories: false,  // ask for smooth=1 and draw each path's trajectory
     seq: 0,             // answers to older requests are dropped
     controller: null,   // AbortController of the request in flight
     ticker: 0,          // interval showing its elapsed time
@@ -294,12 +295,23 @@
       strokePath(paths[hover], '#ffffff', (hover === 0 ? 4 : 2.2) + 5, 0.9);
       strokePath(paths[hover], pathColour(hover), (hover === 0 ? 4 : 2.2) + 2, 1);
     }
+    // Trajectories: a dark line over each path's colour, the hovered one on top.
+    if (state.showTrajectories) {
+      for (let r = paths.length - 1; r >= 0; --r) {
+        const t = paths[r].trajectory;
+        if (!t || t.status !== 'ok' || (hover >= 0 && r !== hover)) continue;
+        strokePoints(t.points, '#202020', r === hover ? 2.4 : 1.4, 0.9);
+      }
+    }
     if (state.start) drawStart(state.start);
     if (state.goal) drawGoal(state.goal);
   }
 
   function strokePath(path, colour, width, alpha) {
-    const pts = path.waypoints;
+    strokePoints(path.waypoints, colour, width, alpha);
+  }
+
+  function strokePoints(pts, colour, width, alpha) {
     ctx.beginPath();
     for (let i = 0; i < pts.length; ++i) {
       const [sx, sy] = toScreen(pts[i][0], pts[i][1]);
@@ -574,6 +586,11 @@
     if (ratio !== '') p.set('max_length_ratio', ratio);
     const small = $('min-obstacle').value.trim();
     if (small !== '' && small !== '0') p.set('min_obstacle', small);
+    if (state.showTrajectories) {
+      p.set('smooth', '1');
+      p.set('clearance', $('clearance').value.trim() || '0');
+      p.set('min_turn_radius', $('min-turn-radius').value.trim() || '0');
+    }
     return p.toString();
   }
 
@@ -719,6 +736,18 @@
       const b = Math.max(0, p.waypoints.length - 2);
       bends.textContent = `${b} ${b === 1 ? 'bend' : 'bends'}`;
       li.append(swatch, rank, length, bends);
+      if (p.trajectory) {
+        // The trajectory's length (in metres on a ROS map), or why the class has none.
+        const t = p.trajectory;
+        const smooth = document.createElement('span');
+        smooth.className = 'trajectory';
+        const m = a.frame ? a.frame.resolution : 1;
+        smooth.textContent = t.status === 'ok' ?
+            `~ ${(t.length * m).toFixed(3)}${a.frame ? ' m' : ''}` : `infeasible: ${t.reason}`;
+        smooth.title = t.status === 'ok' ? `trajectory: ${t.points.length} samples, ${t.arcs} arcs` : t.detail;
+        li.dataset.trajectory = t.status;
+        li.append(smooth);
+      }
       li.addEventListener('mouseenter', () => setHover(r, true));
       li.addEventListener('mouseleave', () => setHover(-1, true));
       return li;
@@ -782,6 +811,13 @@
   $('max-ratio').addEventListener('change', runQuery);
   $('min-obstacle').addEventListener('change', runQuery);
   $('show-graph').addEventListener('change', toggleGraph);
+  $('show-trajectories').addEventListener('change', () => {
+    state.showTrajectories = $('show-trajectories').checked;
+    $('trajectory-options').hidden = !state.showTrajectories;
+    if (state.start && state.goal) runQuery(); else draw();
+  });
+  $('clearance').addEventListener('change', () => { if (state.showTrajectories) runQuery(); });
+  $('min-turn-radius').addEventListener('change', () => { if (state.showTrajectories) runQuery(); });
   $('cancel').addEventListener('click', cancelQuery);
   window.addEventListener('keydown', (ev) => { if (ev.key === 'Escape') cancelQuery(); });
   window.addEventListener('resize', () => { resizeCanvas(); draw(); });

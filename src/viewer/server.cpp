@@ -24,6 +24,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <unordered_map>
@@ -31,7 +32,9 @@
 #include "taut/graph_update.hpp"
 #include "taut/io/json.hpp"
 #include "taut/io/svg.hpp"
+#include "taut/io/trajectory_json.hpp"
 #include "taut/search.hpp"
+#include "taut/trajectory.hpp"
 #include "taut_web_assets.hpp"  // generated from web/ by cmake/embed.cmake
 
 namespace taut::viewer {
@@ -134,19 +137,22 @@ Cell parse_end(std::string_view text, const std::string& what, const Grid& grid)
 struct PathsRequest {
   Cell start, goal;
   QueryOptions options;
+  std::optional<TrajectoryOptions> smooth;  // smooth=1: a trajectory per path (cells)
 };
 
 PathsRequest parse_paths_request(const Params& params, const Grid& grid, const ServeLimits& lim) {
   static const std::vector<std::string_view> known = {
       "start",        "goal",  "k",         "search", "max_turn", "max_length_ratio",
-      "min_obstacle", "avoid", "time_limit"};
+      "min_obstacle", "avoid", "time_limit", "smooth", "clearance", "min_turn_radius",
+      "sample_spacing"};
   std::map<std::string_view, std::string_view> one;
   std::vector<std::string_view> avoid;
   for (const auto& [key, value] : params) {
     if (std::find(known.begin(), known.end(), key) == known.end())
       throw BadRequest("unknown parameter '" + key +
                        "' (expected start, goal, k, search, max_turn, max_length_ratio, "
-                       "min_obstacle, avoid, time_limit)");
+                       "min_obstacle, avoid, time_limit, smooth, clearance, min_turn_radius, "
+                       "sample_spacing)");
     if (key == "avoid") {
       avoid.push_back(value);
     } else if (!one.emplace(key, value).second) {
@@ -207,6 +213,27 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
                        std::to_string(int(lim.max_time_limit_ms)) + " ms");
   }
   q.budget.max_memory_mb = lim.max_memory_mb;
+  // Trajectories (docs/trajectories.md), in cells: smooth=1 with clearance, min_turn_radius
+  // and sample_spacing (default 0.25); the options' own ranges apply.
+  const bool smooth = get("smooth") && *get("smooth") == "1";
+  if (get("smooth") && *get("smooth") != "1" && *get("smooth") != "0")
+    throw BadRequest("smooth must be 0 or 1");
+  for (const char* key : {"clearance", "min_turn_radius", "sample_spacing"})
+    if (get(key) && !smooth) throw BadRequest(std::string(key) + " needs smooth=1");
+  if (smooth) {
+    TrajectoryOptions o;
+    if (const auto* v = get("clearance")) o.clearance = parse_number(*v, "clearance");
+    if (const auto* v = get("min_turn_radius"))
+      o.min_turn_radius = parse_number(*v, "min_turn_radius");
+    if (const auto* v = get("sample_spacing"))
+      o.sample_spacing = parse_number(*v, "sample_spacing");
+    try {
+      validate(o);
+    } catch (const std::invalid_argument& e) {
+      throw BadRequest(e.what());
+    }
+    r.smooth = o;
+  }
   return r;
 }
 
@@ -566,8 +593,14 @@ HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
   a.frame = map.frame;
   a.words = v->words.get();
   a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  // The very text `taut paths --json` writes.
-  return json_response(200, format_json(answer_to_json(a)) + "\n");
+  // The very text `taut paths --json` writes (with --smooth, its trajectories).
+  if (!req.smooth) return json_response(200, format_json(answer_to_json(a)) + "\n");
+  const std::vector<Trajectory> ts =
+      TrajectoryPlanner(grid, req.options.min_obstacle_cells).plan_all(a.result.paths, *req.smooth);
+  a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  io::Json answer = answer_to_json(a);
+  io::add_trajectories(answer, ts, req.smooth->sample_spacing, map.frame);
+  return json_response(200, format_json(answer) + "\n");
 }
 
 Reply ViewerServer::Impl::paths(const Params& params, bool svg) const {

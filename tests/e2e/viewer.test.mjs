@@ -272,6 +272,36 @@ async function main() {
     await page.check('#show-graph');
     await page.waitForFunction(() => /edges/.test(document.getElementById('graph-note').textContent), null, { timeout: 30000 });
     check(true, `the tangent graph toggle draws the graph ${await page.textContent('#graph-note')}`);
+    await page.uncheck('#show-graph');
+
+    // Trajectories: the toggle asks for smooth=1, each row says its trajectory, and the canvas
+    // has the trajectory's dark line at a sample in its middle.
+    await page.check('#show-trajectories');
+    await page.fill('#clearance', '0.25');
+    await page.fill('#min-turn-radius', '1');
+    await page.dispatchEvent('#min-turn-radius', 'change');
+    await page.waitForFunction(() => document.querySelector('#paths li[data-trajectory]') &&
+        document.body.dataset.query === 'done', null, { timeout: 30000 });
+    const smooth = await page.evaluate(() => {
+      const a = window.tautViewer.state.answer;
+      const ok = a.paths.filter((p) => p.trajectory && p.trajectory.status === 'ok');
+      if (!ok.length) return { ok: 0 };
+      const pts = ok[0].trajectory.points;
+      const [x, y] = pts[Math.floor(pts.length / 2)];
+      const c = window.tautViewer.cellToClient(x - 0.5, y - 0.5);
+      const canvas = document.getElementById('map');
+      const r = canvas.getBoundingClientRect();
+      const dpr = window.devicePixelRatio || 1;
+      const px = Math.round((c.x - r.left) * dpr), py = Math.round((c.y - r.top) * dpr);
+      const d = canvas.getContext('2d').getImageData(px - 2, py - 2, 5, 5).data;
+      let darkest = 765;
+      for (let i = 0; i < d.length; i += 4) darkest = Math.min(darkest, Math.max(d[i], d[i + 1], d[i + 2]));
+      return { ok: ok.length, rows: document.querySelectorAll('#paths li[data-trajectory]').length,
+               paths: a.paths.length, darkest };
+    });
+    check(smooth.ok > 0 && smooth.rows === smooth.paths && smooth.darkest < 80,
+          `the trajectory toggle draws the trajectories: ${JSON.stringify(smooth)}`);
+    await page.uncheck('#show-trajectories');
 
     // Editing the map: a shift-click on the shortest path blocks the cell there, the graph is
     // updated at once (its time shown) and the paths are recomputed on it; a shift-drag blocks
