@@ -14,6 +14,7 @@
 #include "taut/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -174,6 +175,9 @@ struct TrajectoryBuilder {
   std::vector<Bend> bends;
   std::vector<Piece> pieces;
   std::vector<Vec> banned;  // corners dropped for turning backwards: not inserted again
+  // Straight pieces found clear in an earlier round (start and end, bit for bit): a rebuild
+  // that leaves a piece where it was need not scan it again.
+  std::vector<std::array<double, 4>> clear_lines;
   std::string detail;
   size_t failed_link = SIZE_MAX;  // the tangent that did not exist, after a turn_too_tight
 
@@ -346,9 +350,16 @@ struct TrajectoryBuilder {
       // positions stay valid).
       bool inserted = false;
       for (size_t j = pieces.size() + 1; j >= 2; j -= 2) {
+        const Piece& line = pieces[j - 2];
+        const std::array<double, 4> key{line.p.x, line.p.y, line.len, line.t.x};
+        if (std::find(clear_lines.begin(), clear_lines.end(), key) != clear_lines.end()) continue;
         Vec corner;
         int turn = 0;
-        if (!violator(pieces[j - 2], corner, turn) || is_banned(corner)) continue;
+        if (!violator(line, corner, turn)) {
+          clear_lines.push_back(key);
+          continue;
+        }
+        if (is_banned(corner)) continue;
         bends.insert(bends.begin() + std::ptrdiff_t((j - 2) / 2), Bend{corner, turn, true, {}});
         inserted = true;
       }
