@@ -168,6 +168,8 @@ struct Piece {
 
 // The construction of one trajectory (a friend of TrajectoryPlanner: it reads the rings).
 struct TrajectoryBuilder {
+  TrajectoryBuilder(const TrajectoryPlanner& p, const TrajectoryOptions& options)
+      : planner(p), o(options) {}
   const TrajectoryPlanner& planner;
   const TrajectoryOptions& o;
   double R = 0, Rp = 0, rho = 0;
@@ -268,8 +270,10 @@ struct TrajectoryBuilder {
     return TrajectoryIssue::none;
   }
 
-  // The convex corner deepest within the margin of a straight piece, if any.
-  bool violator(const Piece& line, Vec& corner, int& turn) const {
+  // The convex corner deepest within the margin of a straight piece, if any, and the side the
+  // curve must keep it on: the side of the taut path's segment a -> b (the taut path's bends
+  // enclosing the piece) it lies on, so that the curve passes its obstacle as the taut path does.
+  bool violator(const Piece& line, Vec a, Vec b, Vec& corner, int& turn) const {
     const Grid& grid = planner.grid_;
     const Vec p = line.p, q = line.p + line.len * line.t;
     const double limit = R + 0.5 * (Rp - R);
@@ -297,12 +301,16 @@ struct TrajectoryBuilder {
           if (d < best) {
             best = d;
             corner = w;
-            const double c = crossv(q - p, w - p);
+            // Exact, in doubled coordinates (the taut path's points are corners and centres).
+            const Point da{std::llround(2 * a.x), std::llround(2 * a.y)};
+            const Point db{std::llround(2 * b.x), std::llround(2 * b.y)};
+            const Point dw{2 * int64_t{vx}, 2 * int64_t{vy}};
+            const int c = orient(da, db, dw);
             if (c != 0) {
-              turn = c > 0 ? 1 : -1;
-            } else {
+              turn = c;
+            } else {  // on the taut segment's line: keep its blocked cell inside the turn
               const Quadrant qd = corner_quadrant(grid, vx, vy);
-              turn = crossv(q - p, Vec{double(qd.qx), double(qd.qy)}) > 0 ? 1 : -1;
+              turn = sign(cross(db - da, qd.dir())) > 0 ? 1 : -1;
             }
             found = true;
           }
@@ -353,9 +361,15 @@ struct TrajectoryBuilder {
         const Piece& line = pieces[j - 2];
         const std::array<double, 4> key{line.p.x, line.p.y, line.len, line.t.x};
         if (std::find(clear_lines.begin(), clear_lines.end(), key) != clear_lines.end()) continue;
+        // The taut path's bends (or ends) before and after this piece.
+        size_t before = (j - 2) / 2, after = before + 1;  // node indices: 0 = S, m + 1 = G
+        while (before > 0 && bends[before - 1].inserted) --before;
+        while (after <= bends.size() && bends[after - 1].inserted) ++after;
+        const Vec a = before == 0 ? S : bends[before - 1].v;
+        const Vec b = after > bends.size() ? G : bends[after - 1].v;
         Vec corner;
         int turn = 0;
-        if (!violator(line, corner, turn)) {
+        if (!violator(line, a, b, corner, turn)) {
           clear_lines.push_back(key);
           continue;
         }
@@ -496,7 +510,7 @@ void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, do
                                 Trajectory& out) const {
   const double R = o.clearance;
   const int64_t rq = std::max<int64_t>(1, int64_t(std::ceil(R * double(kFine))));
-  TrajectoryBuilder b{*this, o};
+  TrajectoryBuilder b(*this, o);
   b.R = R;
   // Margin: a chord of s on a circle of radius rho lies within s^2 / (8 rho) of it; the samples
   // move by under 2^-20 when rounded, and R is rounded up to 2^-20.
