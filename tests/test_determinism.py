@@ -69,6 +69,21 @@ class Determinism(unittest.TestCase):
         self.check_map(os.path.join(SRC, "data", "maps", "Denver_2_512.map"), [
             ("10,10", "500,500", "50", "best")])
 
+    def test_trajectories_whatever_the_threads(self):
+        # --threads also plans the trajectories: the same bytes for 1, 2 and 4.
+        q = ["paths", os.path.join(SRC, "data", "maps", "Berlin_1_256.map"), "--start", "59,72",
+             "--goal", "109,214", "-k", "40", "--smooth", "--clearance", "0.25",
+             "--min-turn-radius", "1", "--max-speed", "2", "--max-accel", "1", "--json", "-",
+             "--no-timing"]
+        outs = []
+        for t in (1, 2, 4):
+            code, out, err = run(*q, "--threads", t)
+            self.assertEqual(code, 0, err)
+            outs.append(out)
+        self.assertIn(b'"trajectory"', outs[0])
+        self.assertEqual(outs[1], outs[0], "trajectories differ between 1 and 2 threads")
+        self.assertEqual(outs[2], outs[0], "trajectories differ between 1 and 4 threads")
+
     def test_ros_map_with_inflation(self):
         self.check_map(os.path.join(SRC, "tests", "maps", "ros", "office.yaml"), [
             ("3,3", "30,20", "6", "best")], extra=("--inflate", "0.1"))
