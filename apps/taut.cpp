@@ -866,7 +866,7 @@ int run_paths(const PathsCommand& c) {
       std::string text = line;
       if (c.smooth) {
         text.pop_back();
-        text.resize(std::max<size_t>(text.size(), map.frame ? 35 : 23), ' ');
+        text.resize(std::max<size_t>(text.size(), map.frame ? 37 : 25), ' ');
         const Trajectory& t = smooth[i];
         text += t.feasible() ? format("%.4f", t.length) +
                                    (map.frame ? format(" (%.4f m)", t.length * map.frame->resolution)

@@ -373,7 +373,11 @@ struct TrajectoryBuilder {
           clear_lines.push_back(key);
           continue;
         }
-        if (is_banned(corner)) continue;
+        // A corner is rounded once: a second circle around it would loop.
+        const bool known = std::any_of(bends.begin(), bends.end(), [&](const Bend& e) {
+          return e.v.x == corner.x && e.v.y == corner.y;
+        });
+        if (is_banned(corner) || known) continue;
         bends.insert(bends.begin() + std::ptrdiff_t((j - 2) / 2), Bend{corner, turn, true, {}});
         inserted = true;
       }
