@@ -301,22 +301,38 @@ struct TrajectoryBuilder {
           if (d < best) {
             best = d;
             corner = w;
-            // Exact, in doubled coordinates (the taut path's points are corners and centres).
-            const Point da{std::llround(2 * a.x), std::llround(2 * a.y)};
-            const Point db{std::llround(2 * b.x), std::llround(2 * b.y)};
-            const Point dw{2 * int64_t{vx}, 2 * int64_t{vy}};
-            const int c = orient(da, db, dw);
-            if (c != 0) {
-              turn = c;
-            } else {  // on the taut segment's line: keep its blocked cell inside the turn
-              const Quadrant qd = corner_quadrant(grid, vx, vy);
-              turn = sign(cross(db - da, qd.dir())) > 0 ? 1 : -1;
-            }
+            turn = side_of(a, b, vx, vy);
             found = true;
           }
         }
     }
     return found;
+  }
+
+  // The taut path's bends (or ends) around straight piece j, which joins nodes j and j + 1
+  // (node 0 is the start, node m + 1 the goal): the nearest that were not added.
+  void taut_segment(size_t j, Vec& a, Vec& b) const {
+    size_t before = j, after = j + 1;
+    while (before > 0 && bends[before - 1].inserted) --before;
+    while (after <= bends.size() && bends[after - 1].inserted) ++after;
+    a = before == 0 ? S : bends[before - 1].v;
+    b = after > bends.size() ? G : bends[after - 1].v;
+  }
+
+  // The side of taut segment a -> b that convex corner (vx, vy) lies on (exact, doubled
+  // coordinates); on its line, the side of the corner's blocked cell.
+  int side_of(Vec a, Vec b, int vx, int vy) const {
+    const Point da{std::llround(2 * a.x), std::llround(2 * a.y)};
+    const Point db{std::llround(2 * b.x), std::llround(2 * b.y)};
+    const int c = orient(da, db, Point{2 * int64_t{vx}, 2 * int64_t{vy}});
+    if (c != 0) return c;
+    const Quadrant qd = corner_quadrant(planner.grid_, vx, vy);
+    return sign(cross(db - da, qd.dir())) > 0 ? 1 : -1;
+  }
+
+  bool known(Vec c) const {
+    return std::any_of(bends.begin(), bends.end(),
+                       [&](const Bend& e) { return e.v.x == c.x && e.v.y == c.y; });
   }
 
   bool is_banned(Vec c) const {
@@ -361,12 +377,8 @@ struct TrajectoryBuilder {
         const Piece& line = pieces[j - 2];
         const std::array<double, 4> key{line.p.x, line.p.y, line.len, line.t.x};
         if (std::find(clear_lines.begin(), clear_lines.end(), key) != clear_lines.end()) continue;
-        // The taut path's bends (or ends) before and after this piece.
-        size_t before = (j - 2) / 2, after = before + 1;  // node indices: 0 = S, m + 1 = G
-        while (before > 0 && bends[before - 1].inserted) --before;
-        while (after <= bends.size() && bends[after - 1].inserted) ++after;
-        const Vec a = before == 0 ? S : bends[before - 1].v;
-        const Vec b = after > bends.size() ? G : bends[after - 1].v;
+        Vec a, b;
+        taut_segment((j - 2) / 2, a, b);
         Vec corner;
         int turn = 0;
         if (!violator(line, a, b, corner, turn)) {
@@ -374,10 +386,7 @@ struct TrajectoryBuilder {
           continue;
         }
         // A corner is rounded once: a second circle around it would loop.
-        const bool known = std::any_of(bends.begin(), bends.end(), [&](const Bend& e) {
-          return e.v.x == corner.x && e.v.y == corner.y;
-        });
-        if (is_banned(corner) || known) continue;
+        if (is_banned(corner) || known(corner)) continue;
         bends.insert(bends.begin() + std::ptrdiff_t((j - 2) / 2), Bend{corner, turn, true, {}});
         inserted = true;
       }
@@ -513,7 +522,6 @@ void time_stamps(Trajectory& t, const TrajectoryOptions& o) {
 void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, double turn_radius,
                                 Trajectory& out) const {
   const double R = o.clearance;
-  const int64_t rq = std::max<int64_t>(1, int64_t(std::ceil(R * double(kFine))));
   TrajectoryBuilder b(*this, o);
   b.R = R;
   // Margin: a chord of s on a circle of radius rho lies within s^2 / (8 rho) of it; the samples
@@ -531,12 +539,25 @@ void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, do
     if (turn == 0) continue;
     b.bends.push_back({map_units(v), turn, false, {}});
   }
-  out.samples.clear();
+  for (int retry = 0;; ++retry) {
+    out.samples.clear();
+    if (!sample_and_check(path, o, b, out, retry < kRetries)) return;
+  }
+}
+
+// Builds the curve of `b`, samples and checks it into `out`. Returns true when it asks for
+// another try: the check found an occupied cell too close, and one of its convex corners was
+// added as a bend where the curve passes it (if `may_retry`).
+bool TrajectoryPlanner::sample_and_check(const Path& path, const TrajectoryOptions& o,
+                                         TrajectoryBuilder& b, Trajectory& out,
+                                         bool may_retry) const {
+  const double R = o.clearance, s = o.sample_spacing;
+  const int64_t rq = std::max<int64_t>(1, int64_t(std::ceil(R * double(kFine))));
   const TrajectoryIssue issue = b.construct();
   if (issue != TrajectoryIssue::none) {
     out.issue = issue;
     out.detail = b.detail;
-    return;
+    return false;
   }
   out.issue = TrajectoryIssue::none;
   out.detail.clear();
@@ -553,7 +574,9 @@ void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, do
   // Samples every s along the curve, and the goal.
   for (Piece& p : b.pieces) p.heading = std::atan2(p.t.y, p.t.x);
   std::vector<Point> fine;
+  std::vector<uint32_t> piece_of;  // the piece each sample lies on
   fine.reserve(size_t(count));
+  piece_of.reserve(size_t(count));
   out.samples.reserve(size_t(count));
   size_t k = 0;
   double piece_start = 0;
@@ -580,6 +603,7 @@ void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, do
     if (u == 0) f = first;
     if (end) f = last;
     fine.push_back(f);
+    piece_of.push_back(uint32_t(k));
     TrajectorySample smp;
     smp.x = double(f.x) / double(kFine);
     smp.y = double(f.y) / double(kFine);
@@ -601,13 +625,46 @@ void TrajectoryPlanner::attempt(const Path& path, const TrajectoryOptions& o, do
                                    std::to_string(cell.y)) +
                  " at " + where({out.samples[bad].x, out.samples[bad].y});
     out.samples.clear();
-    return;
+    if (!may_retry || cell.x < 0) return false;
+    // Round the cell's convex corner nearest the sample, where the curve meets it: on a
+    // straight piece between its circles, on an arc before or after its bend.
+    const Vec at{double(fine[bad].x) / double(kFine), double(fine[bad].y) / double(kFine)};
+    double best = 1e300;
+    int cx = 0, cy = 0;
+    for (int dy = 0; dy <= 1; ++dy)
+      for (int dx = 0; dx <= 1; ++dx) {
+        const int vx = cell.x + dx, vy = cell.y + dy;
+        const double d = norm(Vec{double(vx), double(vy)} - at);
+        if (corners_.get(vx, vy) && d < best) {
+          best = d;
+          cx = vx;
+          cy = vy;
+        }
+      }
+    const Vec corner{double(cx), double(cy)};
+    if (best == 1e300 || b.known(corner) || b.is_banned(corner)) return false;
+    const size_t k = piece_of[bad];
+    size_t line = k / 2;  // pieces: line 0, arc 1, line 1, arc 2, ...
+    if (k % 2 == 1) {
+      const Piece& arc = b.pieces[k];
+          // The arc at node (k + 1) / 2: before it when the sample is in the arc's first half.
+      double into = 0;
+      for (size_t i = 0; i < k; ++i) into += b.pieces[i].len;
+      const double u = double(bad) * s - into;
+      line = u < 0.5 * arc.len ? (k - 1) / 2 : (k + 1) / 2;
+    }
+    Vec ta, tb;
+    b.taut_segment(line, ta, tb);
+    b.bends.insert(b.bends.begin() + std::ptrdiff_t(line),
+                   Bend{corner, b.side_of(ta, tb, cx, cy), true, {}});
+    return true;
   }
   if (words_.word_scaled(fine, kFinePerDoubled) != words_.word(path.points)) {
     out.issue = TrajectoryIssue::class_changed;
     out.detail = "the clear curve found goes around an obstacle on the other side";
     out.samples.clear();
   }
+  return false;
 }
 
 Trajectory TrajectoryPlanner::plan(const Path& path, const TrajectoryOptions& o) const {

@@ -90,6 +90,8 @@ struct Trajectory {
   double duration = 0;  ///< seconds, when timed
 };
 
+struct TrajectoryBuilder;  // trajectory.cpp: the construction of one curve
+
 /// @brief Turns taut paths of one map into trajectories. Immutable after construction and
 /// shareable between threads; each call works on its own data.
 class TrajectoryPlanner {
@@ -112,6 +114,9 @@ class TrajectoryPlanner {
  private:
   void attempt(const Path& path, const TrajectoryOptions& options, double turn_radius,
                Trajectory& out) const;
+  bool sample_and_check(const Path& path, const TrajectoryOptions& options,
+                        TrajectoryBuilder& builder, Trajectory& out, bool may_retry) const;
+  static constexpr int kRetries = 8;  // corners added after a failed clearance check
 
   Grid grid_;
   HomotopyWords words_;
