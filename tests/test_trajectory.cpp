@@ -397,14 +397,17 @@ TEST(Trajectory, RosDepotMapAllChecksHold) {
 }
 
 // The benchmark's problem: Berlin_1_256 (59,72) -> (109,214), 320 classes, R = 1, RHO = 2.
-// Its streets are often exactly two cells wide, so most classes squeeze through a gap of at
-// most 2R somewhere: the count of feasible ones is what the construction finds, pinned here so
-// that a change to it shows (every one of them passes every check).
+// Its streets are often exactly two cells wide, so at R = 1 most classes squeeze through a gap
+// of at most 2R somewhere: the counts are what the construction finds, pinned from below so that
+// a regression shows (every trajectory passes every check).
 TEST(Trajectory, BerlinPaperQueryAllChecksHold) {
   const Grid g = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/Berlin_1_256.map");
   const std::vector<Path> paths = query(g, {59, 72}, {109, 214}, 320);
   ASSERT_EQ(paths.size(), 320u);
-  for (const auto& [R, rho] : {std::pair{1.0, 2.0}, std::pair{0.25, 1.0}, std::pair{0.45, 0.0}}) {
+  // {R, RHO, trajectories at least}: at R = 1 the shortest class already passes corners
+  // (68,79) and (67,80), 1.41 apart; at smaller clearances every class has one.
+  for (const auto& [R, rho, least] :
+       {std::tuple{1.0, 2.0, 26u}, std::tuple{0.25, 1.0, 320u}, std::tuple{0.45, 0.0, 320u}}) {
     TrajectoryOptions o;
     o.clearance = R;
     o.min_turn_radius = rho;
@@ -413,7 +416,7 @@ TEST(Trajectory, BerlinPaperQueryAllChecksHold) {
     o.max_accel = 1;
     const Checked c = check_all(g, paths, o, false);
     std::printf("R=%g RHO=%g: %zu feasible, %zu infeasible\n", R, rho, c.feasible, c.infeasible);
-    EXPECT_GT(c.feasible, 0u);
+    EXPECT_GE(c.feasible, least);
   }
 }
 
