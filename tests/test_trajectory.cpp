@@ -93,18 +93,20 @@ double menger(V a, V b, V c) {
   return ab * bc * ca > 0 ? 2 * std::abs(cr) / (ab * bc * ca) : 0;
 }
 
-// Winding number of a closed polyline around q (q on no segment).
+// Winding number of a closed polyline around q (q on no segment): signed crossings of the
+// horizontal ray from q towards +x (Sunday's algorithm).
 int winding(const std::vector<V>& loop, V q) {
-  double total = 0;
+  int w = 0;
   for (size_t i = 0; i + 1 < loop.size(); ++i) {
-    const double a1 = std::atan2(loop[i].y - q.y, loop[i].x - q.x);
-    const double a2 = std::atan2(loop[i + 1].y - q.y, loop[i + 1].x - q.x);
-    double d = a2 - a1;
-    while (d > std::numbers::pi) d -= 2 * std::numbers::pi;
-    while (d < -std::numbers::pi) d += 2 * std::numbers::pi;
-    total += d;
+    const V a = loop[i], b = loop[i + 1];
+    const double side = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
+    if (a.y <= q.y) {
+      if (b.y > q.y && side > 0) ++w;
+    } else if (b.y <= q.y && side < 0) {
+      --w;
+    }
   }
-  return int(std::lround(total / (2 * std::numbers::pi)));
+  return w;
 }
 
 struct Checked {
@@ -293,6 +295,21 @@ TEST(Trajectory, ClassThroughANarrowGapIsInfeasibleOthersAreNot) {
   const Checked c = check_all(g, paths, o, true);
   EXPECT_GE(c.feasible, 1u);
   EXPECT_GE(c.infeasible, 1u);
+  // The winding check tells classes apart: a trajectory below the wall against the straight
+  // path through the slot winds round the wall's lower part.
+  const HomotopyWords words(g);
+  for (size_t i = 1; i < ts.size(); ++i) {
+    if (!ts[i].feasible()) continue;
+    std::vector<V> loop = polyline(ts[i]);
+    loop.push_back({paths[0].points.back().x / 2.0, paths[0].points.back().y / 2.0});
+    loop.push_back({paths[0].points.front().x / 2.0, paths[0].points.front().y / 2.0});
+    int wound = 0;
+    for (size_t r = 0; r < words.obstacle_count(); ++r) {
+      const Point q = words.representative(r);
+      wound += winding(loop, {q.x / 2.0, q.y / 2.0}) != 0;
+    }
+    EXPECT_GE(wound, 1) << "trajectory " << i;
+  }
 }
 
 TEST(Trajectory, UTurnTighterThanTheRadiusIsInfeasibleTheStraightClassIsNot) {
