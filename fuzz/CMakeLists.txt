@@ -10,7 +10,8 @@ target_link_libraries(taut_fuzz_ref PUBLIC taut)
 target_include_directories(taut_fuzz_ref PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 
 set(TAUT_FUZZ_TARGETS fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer fuzz_ros_yaml fuzz_image
-                      fuzz_graph_diff fuzz_graph_update)
+                      fuzz_graph_diff fuzz_graph_update
+                      fuzz_trajectory)
 foreach(t IN LISTS TAUT_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE taut_fuzz_ref)

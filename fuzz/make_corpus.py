@@ -101,6 +101,15 @@ def main():
                    0x22, 0x44, 0x0f, 0xf0, 0x33, 0xcc, 0x55, 0xaa]) +
             bytes([0, 3, 4, 0, 1, 6, 6, 5, 3, 7, 7, 0, 4, 8, 8, 0, 5, 2, 9, 6, 2, 6, 6, 3,
                    0, 0, 0, 0, 1, 12, 11, 2]))
+
+        # Trajectories: query bytes (sx sy gx gy K), R * 64, RHO * 32, spacing * 64 - 1, flags,
+        # then map size and cell bits (the 7x5 block map; a random 9x9 map).
+        put("fuzz_trajectory", "block.bin", bytes([0, 2, 6, 2, 4, 16, 32, 15, 0, 6, 4]) +
+            bytes([0, 0, 0b11000000, 0, 0]))
+        put("fuzz_trajectory", "tight.bin", bytes([0, 2, 6, 2, 4, 40, 96, 7, 1, 6, 4]) +
+            bytes([0, 0, 0b11000000, 0, 0]))
+        put("fuzz_trajectory", "random.bin", bytes([1, 1, 7, 7, 6, 20, 48, 31, 1, 8, 8]) +
+            bytes([0x81, 0x24, 0x00, 0x5a, 0x00, 0x18, 0x42, 0x00, 0x10, 0x00, 0x00]))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

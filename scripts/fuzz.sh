@@ -11,7 +11,7 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer
                                      fuzz_ros_yaml fuzz_image fuzz_graph_diff fuzz_graph_update
-                                     fuzz_server)
+                                     fuzz_server fuzz_trajectory)
 dir=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DTAUT_BUILD_FUZZ=ON -DTAUT_BUILD_TESTS=OFF -DTAUT_BUILD_BENCH=OFF -DTAUT_BUILD_EXAMPLES=OFF \

@@ -68,7 +68,8 @@ endif()
 
 # The fuzz targets replayed on their seeds and on the inputs fuzzing found bugs with (fuzz/).
 set(TAUT_FUZZ_SOURCES fuzz_map fuzz_scenario fuzz_graph_file fuzz_answer fuzz_ros_yaml fuzz_image
-                      fuzz_graph_diff fuzz_graph_update fuzz_server)
+                      fuzz_graph_diff fuzz_graph_update fuzz_server
+                      fuzz_trajectory)
 set(TAUT_FUZZ_REPLAY_SOURCES test_fuzz_replay.cpp)
 foreach(f IN LISTS TAUT_FUZZ_SOURCES)
   set(src ${PROJECT_SOURCE_DIR}/fuzz/${f}.cpp)

@@ -22,6 +22,7 @@ int fuzz_image_input(const uint8_t*, size_t);
 int fuzz_graph_diff_input(const uint8_t*, size_t);
 int fuzz_graph_update_input(const uint8_t*, size_t);
 int fuzz_server_input(const uint8_t*, size_t);
+int fuzz_trajectory_input(const uint8_t*, size_t);
 }
 
 namespace taut {
@@ -44,6 +45,7 @@ const Case kTargets[] = {
     {"fuzz_image", fuzz_image_input},
     {"fuzz_graph_diff", fuzz_graph_diff_input},
     {"fuzz_graph_update", fuzz_graph_update_input},
+    {"fuzz_trajectory", fuzz_trajectory_input},
 };
 
 std::string slurp(const fs::path& p) {
