@@ -5,8 +5,10 @@
 // and the rounding of the samples), pushed towards the obstacle so that it passes the corner at
 // exactly R'; consecutive circles (the start and the goal are circles of radius 0) are joined by
 // their common tangents. A corner that the taut path passes without touching but that a
-// tangent comes within R' of becomes a circle too, and a circle whose arc would turn backwards
-// is dropped; the curve is rebuilt until neither happens.
+// tangent comes within R' of becomes a circle too (kept on the side of the taut path's segment it
+// lies on), and a circle whose arc would turn backwards is dropped; the curve is rebuilt until
+// neither happens. A failed clearance check rounds the offending cell's nearest convex corner
+// and tries again, a few times.
 //
 // Checks (exact, integers): the samples are rounded to multiples of 2^-20 cells, and the
 // polyline through them is checked against every occupied cell square near it and the map's
