@@ -392,6 +392,16 @@ TEST(Server, TrajectoriesOnRequest) {
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=2").find("smooth must be 0 or 1"),
             std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&sample_spacing=0.01")
+                .find("at least 0.05"),
+            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&min_turn_radius=65")
+                .find("at most 64"),
+            std::string::npos);
+  // 1000 curves of about 160 cells at 0.05: more than a million samples.
+  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&k=1000&smooth=1&sample_spacing=0.05")
+                .find("raise sample_spacing or lower k"),
+            std::string::npos);
 }
 
 TEST(Server, UnreachableGoalIsANormalAnswer) {

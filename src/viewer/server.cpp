@@ -232,6 +232,10 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
     } catch (const std::invalid_argument& e) {
       throw BadRequest(e.what());
     }
+    // Tighter than the library's ranges, so that one request's curves stay small and quick.
+    if (o.sample_spacing < 0.05) throw BadRequest("sample_spacing must be at least 0.05 cells");
+    if (o.clearance > 64 || o.min_turn_radius > 64)
+      throw BadRequest("clearance and min_turn_radius must be at most 64 cells");
     r.smooth = o;
   }
   return r;
@@ -595,8 +599,29 @@ HttpResponse ViewerServer::Impl::search(const PathsRequest& preq, bool svg,
   a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   // The very text `taut paths --json` writes (with --smooth, its trajectories).
   if (!req.smooth) return json_response(200, format_json(answer_to_json(a)) + "\n");
-  const std::vector<Trajectory> ts =
-      TrajectoryPlanner(grid, req.options.min_obstacle_cells).plan_all(a.result.paths, *req.smooth);
+  // One at a time, within a budget of samples (each becomes about 60 bytes of JSON): a request
+  // for finely sampled curves of large radius on many paths is refused, not served.
+  constexpr size_t kMaxSamples = 1'000'000;
+  const TrajectoryPlanner planner(grid, req.options.min_obstacle_cells);
+  std::vector<Trajectory> ts;
+  size_t samples = 0;
+  try {
+    for (const Path& p : a.result.paths) {
+      ts.push_back(planner.plan(p, *req.smooth));
+      samples += ts.back().samples.size();
+      if (samples > kMaxSamples)
+        return error_response(400, "the trajectories would take more than " +
+                                       std::to_string(kMaxSamples) +
+                                       " samples: raise sample_spacing or lower k");
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      if (ms > req.options.budget.time_limit_ms)
+        return error_response(400, "the trajectories took longer than the time limit of " +
+                                       std::to_string(int(req.options.budget.time_limit_ms)) +
+                                       " ms: lower k");
+    }
+  } catch (const std::invalid_argument& e) {
+    return error_response(400, e.what());
+  }
   a.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   io::Json answer = answer_to_json(a);
   io::add_trajectories(answer, ts, req.smooth->sample_spacing, map.frame);
