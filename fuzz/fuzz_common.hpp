@@ -67,6 +67,21 @@ inline Grid fixed_grid(unsigned which) {
 }
 inline constexpr unsigned kFixedGrids = 4;
 
+/// The nearest free cell at or after c in row-major order, wrapping; false when there is none.
+inline bool free_cell(const Grid& grid, Cell& c) {
+  const int n = grid.width() * grid.height();
+  const int first = c.y * grid.width() + c.x;
+  for (int i = 0; i < n; ++i) {
+    const int at = (first + i) % n;
+    const Cell d{at % grid.width(), at / grid.width()};
+    if (!grid.blocked(d)) {
+      c = d;
+      return true;
+    }
+  }
+  return false;
+}
+
 /// A broken property: print it and abort, so libFuzzer saves the input as a crash. Built into
 /// the replay test (tests/test_fuzz_replay.cpp) it throws instead, so the test names the input.
 [[noreturn]] inline void fail(const std::string& what) {

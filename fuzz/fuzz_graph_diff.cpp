@@ -18,21 +18,6 @@ namespace {
 
 using namespace taut;
 
-// The nearest free cell at or after c in row-major order, wrapping; false when there is none.
-bool free_cell(const Grid& grid, Cell& c) {
-  const int n = grid.width() * grid.height();
-  const int first = c.y * grid.width() + c.x;
-  for (int i = 0; i < n; ++i) {
-    const int at = (first + i) % n;
-    const Cell d{at % grid.width(), at / grid.width()};
-    if (!grid.blocked(d)) {
-      c = d;
-      return true;
-    }
-  }
-  return false;
-}
-
 bool tied(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(1.0, std::max(a, b));
 }
@@ -52,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::require(test::edge_list(fast) == test::edge_list(ref), "edge lists differ");
 
   Cell s{sx % grid.width(), sy % grid.height()}, g{gx % grid.width(), gy % grid.height()};
-  if (!free_cell(grid, s) || !free_cell(grid, g)) return 0;
+  if (!fuzz::free_cell(grid, s) || !fuzz::free_cell(grid, g)) return 0;
   QueryOptions o;
   o.k = k;
   o.search = (flags & 2) ? SearchKind::paper : SearchKind::best;

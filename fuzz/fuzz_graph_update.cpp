@@ -9,35 +9,11 @@
 #include <algorithm>
 
 #include "fuzz_common.hpp"
+#include "reference.hpp"
 #include "taut/graph_update.hpp"
 #include "taut/tangent_graph.hpp"
 
-namespace {
-
 using namespace taut;
-
-void obstacle(const Grid& g, Cell c, std::vector<Cell>& out) {
-  std::vector<Cell> todo{c};
-  std::vector<uint8_t> seen(size_t(g.width()) * size_t(g.height()), 0);
-  seen[size_t(c.y) * size_t(g.width()) + size_t(c.x)] = 1;
-  while (!todo.empty()) {
-    const Cell a = todo.back();
-    todo.pop_back();
-    out.push_back(a);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Cell b{a.x + dx, a.y + dy};
-        if (!g.in_bounds(b) || !g.blocked(b)) continue;
-        uint8_t& s = seen[size_t(b.y) * size_t(g.width()) + size_t(b.x)];
-        if (!s) {
-          s = 1;
-          todo.push_back(b);
-        }
-      }
-  }
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::Bytes in(data, size);
@@ -60,7 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           for (int xx = x; xx < std::min(w, x + s); ++xx) set({xx, yy}, kind == 1);
         break;
       case 3:
-        if (grid.blocked(x, y)) obstacle(grid, {x, y}, freed);
+        if (grid.blocked(x, y)) {
+          const std::vector<Cell> cells = test::obstacle_cells(grid, {x, y});
+          freed.insert(freed.end(), cells.begin(), cells.end());
+        }
         break;
       case 4: {
         const bool main = s & 1;  // which diagonal is blocked

@@ -46,20 +46,6 @@ double seg_square(V a, V b, int x, int y) {
   return best;
 }
 
-bool free_cell(const Grid& grid, Cell& c) {
-  const int n = grid.width() * grid.height();
-  const int first = c.y * grid.width() + c.x;
-  for (int i = 0; i < n; ++i) {
-    const int at = (first + i) % n;
-    const Cell d{at % grid.width(), at / grid.width()};
-    if (!grid.blocked(d)) {
-      c = d;
-      return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -74,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Grid grid = fuzz::small_grid(in, 12);
 
   Cell s{sx % grid.width(), sy % grid.height()}, g{gx % grid.width(), gy % grid.height()};
-  if (!free_cell(grid, s) || !free_cell(grid, g)) return 0;
+  if (!fuzz::free_cell(grid, s) || !fuzz::free_cell(grid, g)) return 0;
   const TangentGraph graph = TangentGraph::build(grid);
   QueryOptions q;
   q.k = k;

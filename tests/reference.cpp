@@ -116,6 +116,28 @@ Grid grid_from_rows(const std::vector<std::string>& rows) {
   return g;
 }
 
+std::vector<Cell> obstacle_cells(const Grid& g, Cell c) {
+  std::vector<Cell> out, todo{c};
+  std::vector<uint8_t> seen(size_t(g.width()) * size_t(g.height()), 0);
+  seen[size_t(c.y) * size_t(g.width()) + size_t(c.x)] = 1;
+  while (!todo.empty()) {
+    const Cell a = todo.back();
+    todo.pop_back();
+    out.push_back(a);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell b{a.x + dx, a.y + dy};
+        if (!g.in_bounds(b) || !g.blocked(b)) continue;
+        uint8_t& s = seen[size_t(b.y) * size_t(g.width()) + size_t(b.x)];
+        if (!s) {
+          s = 1;
+          todo.push_back(b);
+        }
+      }
+  }
+  return out;
+}
+
 VisibilityGraph::VisibilityGraph(const Grid& grid) : los_(grid) {
   for (int vy = 0; vy <= grid.height(); ++vy)
     for (int vx = 0; vx <= grid.width(); ++vx)

@@ -27,6 +27,9 @@ Grid random_grid(int width, int height, double density, unsigned seed);
 /// A grid from rows of '.' and '@' (or any MovingAI characters).
 Grid grid_from_rows(const std::vector<std::string>& rows);
 
+/// The cells of the 8-connected obstacle (blocked cells) containing the blocked cell c.
+std::vector<Cell> obstacle_cells(const Grid& g, Cell c);
+
 /// The optimal any-angle length from cell centre to cell centre: plain Dijkstra on the visibility
 /// graph of all convex corners (every pair joined by a legal segment, no tangency or tautness),
 /// plus start and goal. Quadratic in the corners: for maps of a few thousand corners.

@@ -18,29 +18,6 @@ Grid load(const std::string& name) {
   return io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + name + ".map");
 }
 
-// The cells of the 8-connected obstacle (blocked cells) containing c.
-std::vector<Cell> obstacle_at(const Grid& g, Cell c) {
-  std::vector<Cell> out, todo{c};
-  std::vector<uint8_t> seen(size_t(g.width()) * size_t(g.height()), 0);
-  seen[size_t(c.y) * size_t(g.width()) + size_t(c.x)] = 1;
-  while (!todo.empty()) {
-    const Cell a = todo.back();
-    todo.pop_back();
-    out.push_back(a);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Cell b{a.x + dx, a.y + dy};
-        if (!g.in_bounds(b) || !g.blocked(b)) continue;
-        uint8_t& s = seen[size_t(b.y) * size_t(g.width()) + size_t(b.x)];
-        if (!s) {
-          s = 1;
-          todo.push_back(b);
-        }
-      }
-  }
-  return out;
-}
-
 // One random change of the kinds the update must handle; fills blocked and freed.
 void random_change(const Grid& g, std::mt19937& rng, std::vector<Cell>& blocked,
                    std::vector<Cell>& freed) {
@@ -68,7 +45,7 @@ void random_change(const Grid& g, std::mt19937& rng, std::vector<Cell>& blocked,
     case 2: {  // a whole obstacle vanishes (or a free cell's neighbourhood fills)
       const Cell c{pick(w), pick(h)};
       if (g.blocked(c)) {
-        freed = obstacle_at(g, c);
+        freed = test::obstacle_cells(g, c);
       } else {
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
