@@ -133,25 +133,14 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   auto& walls = ws_.bound_walls;
   auto& finishes = ws_.bound_finishes;
   taken.clear(), walls.clear(), finishes.clear();
-  const Point pv = pp.at();
-  if (e != kNone) {
-    sc.set_cost(e, pp.g, kNone);
-    // A lower bound (e may not be settled yet: a waiting path's), never a tentative value.
-    open.push(RadixHeap::key_of(pp.g + best_h(e, v)), e);
-  } else {
-    // A first segment: the continuations start with the start's taut range at v.
-    if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
-      goal_cost = pp.g + map_length(pv, t_);
-      open.push(RadixHeap::key_of(goal_cost), kGoal);
+  seed_continuations(pp, blocked, [&](EdgeId y, double cost, double key) {
+    if (y == kGoal) {
+      goal_cost = cost;
+    } else {
+      sc.set_cost(y, cost, kNone);
     }
-    const auto [first, end] = g_.taut_range(s_, v);
-    for (EdgeId y = first; y < end; ++y) {
-      const double hy = best_h(y, g_.target(y));
-      if (hy == kInf || blocked(y, v, pv)) continue;
-      sc.set_cost(y, pp.g + g_.length(y), kNone);
-      open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), y);
-    }
-  }
+    open.push(RadixHeap::key_of(key), y);
+  });
   // Alongside, one step each, a search back from the goal and one forward from v, over nodes
   // and segments that miss the path, ignoring tautness (so each reaches at least what a taut
   // continuation can): when either runs out before they meet, the path and the obstacles
@@ -330,6 +319,29 @@ NodeId Search::repeated_vertex(size_t at) {
   return it == vs.end() ? kNone : *it;
 }
 
+template <class Blocked, class Seed>
+void Search::seed_continuations(const PartialPath& pp, Blocked& blocked, Seed&& seed) {
+  const EdgeId e = pp.in_edge;
+  const NodeId v = pp.vertex;
+  if (e != kNone) {
+    // A lower bound (e may not be settled yet: a waiting path's), never a tentative value.
+    seed(e, pp.g, pp.g + best_h(e, v));
+    return;
+  }
+  // A first segment: the continuations start with the start's taut range at v.
+  const Point pv = pp.at();
+  if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
+    const double cost = pp.g + map_length(pv, t_);
+    seed(kGoal, cost, cost);
+  }
+  const auto [first, end] = g_.taut_range(s_, v);
+  for (EdgeId y = first; y < end; ++y) {
+    const double hy = best_h(y, g_.target(y));
+    if (hy == kInf || blocked(y, v, pv)) continue;
+    seed(y, pp.g + g_.length(y), pp.g + g_.length(y) + hy);
+  }
+}
+
 template <class Blocked, class Touches, class Separated>
 double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
                                const std::vector<NodeId>& conflicts, Blocked& blocked,
@@ -344,7 +356,6 @@ double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool&
   const PartialPath& pp = ws_.arena[id];
   const EdgeId e = pp.in_edge;
   const NodeId v = pp.vertex;
-  const Point pv = pp.at();
   auto state = [&](EdgeId y, uint32_t m) {
     auto& h = heads[y];
     if (h.stamp != heads.stamp()) h = {heads.stamp(), kNone};
@@ -360,25 +371,18 @@ double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool&
   };
   double goal_cost = kInf;
   uint32_t goal_from = kNone;
-  uint32_t seed = kNone;
-  if (e != kNone) {
-    seed = state(e, 0);
-    states[seed].cost = pp.g;
-    open.push(RadixHeap::key_of(pp.g + best_h(e, v)), seed);
-  } else {
-    if (ws_.sees_goal[v] && taut_turn(s_, pv, t_, g_.node(v).quadrant)) {
-      goal_cost = pp.g + map_length(pv, t_);
-      open.push(RadixHeap::key_of(goal_cost), kGoal);
+  uint32_t seed = kNone;  // the state of e
+  seed_continuations(pp, blocked, [&](EdgeId y, double cost, double key) {
+    uint32_t id = kGoal;
+    if (y == kGoal) {
+      goal_cost = cost;
+    } else {
+      id = state(y, y == e ? 0 : bit(g_.target(y)));
+      states[id].cost = cost;
+      if (y == e) seed = id;
     }
-    const auto [first, end] = g_.taut_range(s_, v);
-    for (EdgeId y = first; y < end; ++y) {
-      const double hy = best_h(y, g_.target(y));
-      if (hy == kInf || blocked(y, v, pv)) continue;
-      const uint32_t sy = state(y, bit(g_.target(y)));
-      states[sy].cost = pp.g + g_.length(y);
-      open.push(RadixHeap::key_of(pp.g + g_.length(y) + hy), sy);
-    }
-  }
+    open.push(RadixHeap::key_of(key), id);
+  });
   for (uint64_t pops = 0; !open.empty(); ++pops) {
     if (separated(pops)) return kInf;
     if ((pops & 63) == 63 && stop_now()) return floor;

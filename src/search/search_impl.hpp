@@ -209,6 +209,12 @@ class Search {
   [[gnu::noinline]] double conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
                          const std::vector<NodeId>& conflicts, Blocked& blocked,
                          Touches& touches, Separated& separated);
+  // The first steps of every continuation of partial path pp, for simple_bound's searches:
+  // seed(edge, cost, key) for its own edge, or for a start segment seed(kGoal, ...) for
+  // finishing at once and seed(y, ...) for each edge of the start's taut range at v whose
+  // segment misses the path (`blocked`).
+  template <class Blocked, class Seed>
+  void seed_continuations(const PartialPath& pp, Blocked& blocked, Seed&& seed);
   void remember_dead_region();
   // The budget of a bound tried at `level` (4x more a level), and a path's level after it.
   static uint64_t bound_budget(uint32_t level) {
