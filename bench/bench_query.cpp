@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -180,48 +181,76 @@ int paper_mean(int k, int count, int reps) {
   return 0;
 }
 
-// The short queries, where a heuristic that ignores simplicity explodes: the `shortest` problems
-// of smallest optimal length of every scenario file in data/scen, and `pairs` seeded pairs of
-// neighbouring free cells (8-neighbours) per map, each at every K of `ks` with a time limit.
-// Prints the percentiles of the query time (connect + search) per K, the status counts, the
-// slowest maps and the slowest queries.
-int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
-           const std::string& only, const char* rows_tsv) {
+// A set of problems run at every K of `ks`, each with a time limit; prints the percentiles of
+// the query time (connect + search) per K (and per map width when the set spans several), the
+// status counts and the slowest queries, and optionally every query to a TSV.
+struct ProblemSet {
+  std::vector<int> ks;
+  // Per scenario file: the `shortest` problems of smallest optimal length, or (sampled > 0)
+  // `sampled` problems at evenly spaced positions of the file.
+  int shortest = 50, sampled = 0;
+  int pairs = 0;      // seeded pairs of neighbouring free cells (8-neighbours) per map
+  int min_width = 0;  // only maps at least this wide
+  double limit_ms = 1000;
+  std::string only;  // only maps whose name contains this
+  const char* rows_tsv = nullptr;
+};
+
+// The short queries, where a heuristic that ignores simplicity explodes (--robust): the
+// `shortest` problems of smallest optimal length of every scenario file in data/scen and `pairs`
+// neighbouring pairs per map. The large maps (--large): problems sampled evenly from the
+// scenario files of the maps 512 cells wide or more.
+int run_set(const ProblemSet& set) {
   namespace fs = std::filesystem;
   const std::string dir = TAUT_DATA_DIR;
+  const std::vector<int>& ks = set.ks;
+  const double limit_ms = set.limit_ms;
+  const char* rows_tsv = set.rows_tsv;
   struct Problem {
     std::string map, origin;
     taut::Cell start, goal;
   };
   std::map<std::string, std::vector<Problem>> by_map;
+  std::map<std::string, int> width_of;
   std::vector<fs::path> scens;
   for (const auto& f : fs::directory_iterator(dir + "/scen"))
     if (f.path().extension() == ".scen") scens.push_back(f.path());
   std::sort(scens.begin(), scens.end());
   for (const fs::path& f : scens) {
     std::vector<taut::io::ScenarioProblem> ps = taut::io::read_scenario(f.string());
-    std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
-      return a.optimal_length < b.optimal_length;
-    });
-    if (ps.size() > size_t(shortest)) ps.resize(size_t(shortest));
+    if (ps.empty() || ps.front().map_width < set.min_width) continue;
+    if (set.sampled > 0) {
+      if (ps.size() > size_t(set.sampled)) {
+        std::vector<taut::io::ScenarioProblem> picked;
+        for (size_t i = 0; i < size_t(set.sampled); ++i)
+          picked.push_back(ps[i * ps.size() / size_t(set.sampled)]);
+        ps = std::move(picked);
+      }
+    } else {
+      std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
+        return a.optimal_length < b.optimal_length;
+      });
+      if (ps.size() > size_t(set.shortest)) ps.resize(size_t(set.shortest));
+    }
     for (const auto& p : ps) {
       const std::string name = fs::path(p.map).stem().string();
-      if (!only.empty() && name.find(only) == std::string::npos) continue;
+      if (!set.only.empty() && name.find(set.only) == std::string::npos) continue;
+      width_of[name] = p.map_width;
       by_map[name].push_back(
           {name, f.filename().string() + ":" + std::to_string(p.line), p.start, p.goal});
     }
   }
   const taut::bench::MachineInfo mi = taut::bench::machine_info();
-  std::printf(
-      "# %s, %u cores, %s, %s; %d shortest problems per scenario file, %d neighbouring "
-      "pairs per map, time limit %.0f ms\n",
-      mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(), shortest, pairs,
-      limit_ms);
+  std::printf("# %s, %u cores, %s, %s; %d %s problems per scenario file, %d neighbouring "
+              "pairs per map, time limit %.0f ms\n",
+              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(),
+              set.sampled > 0 ? set.sampled : set.shortest,
+              set.sampled > 0 ? "evenly sampled" : "shortest", set.pairs, limit_ms);
   struct Row {
     double ms;
     std::string map, origin;
     taut::Cell start, goal;
-    int k;
+    int k, width;
     taut::Status status;
     size_t paths;
     uint64_t bounds, bound_steps, expansions;
@@ -239,7 +268,7 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
       z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
       return z ^ (z >> 31);
     };
-    for (int made = 0, tries = 0; made < pairs && tries < 1000000; ++tries) {
+    for (int made = 0, tries = 0; made < set.pairs && tries < 1000000; ++tries) {
       const taut::Cell a{int(next() % uint64_t(grid.width())),
                          int(next() % uint64_t(grid.height()))};
       const int d = int(next() % 8), dx[] = {1, 1, 0, -1, -1, -1, 0, 1},
@@ -260,7 +289,8 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
-        rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, r.status, r.paths.size(),
+        rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, grid.width(), r.status,
+                           r.paths.size(),
                            r.stats.simple_bounds, r.stats.simple_bound_steps,
                            r.stats.expansions});
       }
@@ -268,21 +298,32 @@ int robust(const std::vector<int>& ks, int shortest, int pairs, double limit_ms,
   auto pct = [](const std::vector<double>& v, double q) {
     return v.empty() ? 0.0 : v[std::min(v.size() - 1, size_t(q * double(v.size())))];
   };
+  std::set<int> widths;
+  for (const auto& [name, w] : width_of) widths.insert(w);
   std::printf(
-      "k\tqueries\tk_reached\texhausted\tother\tp50_ms\tp90_ms\tp99_ms\tmax_ms\tover_100ms\n");
+      "k\twidth\tqueries\tk_reached\texhausted\tother\tp50_ms\tp90_ms\tp99_ms\tmax_ms\t"
+      "over_100ms\n");
   for (auto& [k, rs] : rows) {
-    std::vector<double> t;
-    size_t reached = 0, exhausted = 0, other = 0, slow = 0;
-    for (const Row& r : rs) {
-      t.push_back(r.ms);
-      reached += r.status == taut::Status::k_reached;
-      exhausted += r.status == taut::Status::exhausted;
-      other += r.status != taut::Status::k_reached && r.status != taut::Status::exhausted;
-      slow += r.ms > 100;
+    // Every map, then each width on its own when there are several.
+    std::vector<int> groups{0};
+    if (widths.size() > 1) groups.insert(groups.end(), widths.begin(), widths.end());
+    for (int w : groups) {
+      std::vector<double> t;
+      size_t reached = 0, exhausted = 0, other = 0, slow = 0;
+      for (const Row& r : rs) {
+        if (w != 0 && r.width != w) continue;
+        t.push_back(r.ms);
+        reached += r.status == taut::Status::k_reached;
+        exhausted += r.status == taut::Status::exhausted;
+        other += r.status != taut::Status::k_reached && r.status != taut::Status::exhausted;
+        slow += r.ms > 100;
+      }
+      if (t.empty()) continue;
+      std::sort(t.begin(), t.end());
+      std::printf("%d\t%s\t%zu\t%zu\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\n", k,
+                  w == 0 ? "all" : std::to_string(w).c_str(), t.size(), reached, exhausted,
+                  other, pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
     }
-    std::sort(t.begin(), t.end());
-    std::printf("%d\t%zu\t%zu\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\n", k, rs.size(), reached,
-                exhausted, other, pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
   }
   // Every query, for a comparison of two runs query by query (bench/compare_robust.py).
   if (rows_tsv) {
@@ -328,7 +369,27 @@ int main(int argc, char** argv) {
       const int shortest = i + 3 < argc ? std::atoi(argv[i + 3]) : 50;
       const int pairs = i + 4 < argc ? std::atoi(argv[i + 4]) : 20;
       const char* rows = i + 5 < argc ? argv[i + 5] : nullptr;
-      return robust({2, 10, 100}, shortest, pairs, limit > 0 ? limit : 1000, only, rows);
+      ProblemSet set;
+      set.ks = {2, 10, 100};
+      set.only = only;
+      set.limit_ms = limit > 0 ? limit : 1000;
+      set.shortest = shortest;
+      set.pairs = pairs;
+      set.rows_tsv = rows;
+      return run_set(set);
+    }
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--large") == 0) {
+      // --large [MAP_SUBSTRING [SAMPLES [ROWS_TSV]]]
+      ProblemSet set;
+      set.ks = {10, 320};
+      set.only = i + 1 < argc ? argv[i + 1] : "";
+      const int sampled = i + 2 < argc ? std::atoi(argv[i + 2]) : 100;
+      set.sampled = sampled > 0 ? sampled : 100;
+      set.rows_tsv = i + 3 < argc ? argv[i + 3] : nullptr;
+      set.min_width = 512;
+      set.limit_ms = 10000;
+      return run_set(set);
     }
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--paper-mean") == 0) {

@@ -106,6 +106,7 @@ struct QueryStats {
   uint64_t simple_bound_steps = 0;  ///< edges those bounds' searches took, all together
   uint64_t vertex_bounds = 0;       ///< of those bounds, searched passing some vertices once at
                                     ///< most (their earlier continuation passed one twice)
+  uint64_t heuristic_steps = 0;     ///< edges best-first's backward heuristic search settled
   size_t start_neighbours = 0;
   size_t goal_neighbours = 0;
 };

@@ -39,12 +39,13 @@ void Search::connect() {
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
     ws_.h.reset(g_.edge_count() * 2);
     // Seeds: every edge u -> v after which the path can finish at the goal with a taut turn.
+    // The turn u -> v -> goal is taut exactly when goal -> v -> u is, so the edges v -> u are the
+    // taut range at v of a path arriving from the goal (two binary searches, not a test per
+    // edge: a goal in the open sees hundreds of corners of ~100 edges each on a 1024^2 map).
     for (NodeId v : ws_.goal_nodes) {
-      const Point pv = g_.node(v).point();
-      const Quadrant qv = g_.node(v).quadrant;
-      const double d = map_length(pv, t_), key = d + from_start(v);
-      for (EdgeId x = g_.first_edge(v); x < g_.end_edge(v); ++x) {
-        if (!taut_turn(g_.node(g_.target(x)).point(), pv, t_, qv)) continue;
+      const double d = straight_h(v), key = d + from_start(v);
+      const auto [b, end] = g_.taut_range(t_, v);
+      for (EdgeId x = b; x < end; ++x) {
         const EdgeId e = g_.reverse(x);
         if (d < ws_.h.h(e)) {
           ws_.h.set(e, d, kGoal);

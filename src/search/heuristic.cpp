@@ -14,6 +14,7 @@ bool Search::backward_step() {
     // of f are stale.
     if (ws_.h.settled(f)) continue;
     ws_.h.settle(f);
+    ++res_.stats.heuristic_steps;
     // f = v -> w; the edges e = u -> v with f a taut successor are the reverses of the
     // successors of w -> v, and continue along f. They all end at v.
     const double nd = ws_.h.h(f) + g_.length(f);

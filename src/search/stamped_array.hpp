@@ -9,13 +9,17 @@
 #include <new>
 
 #include "search/constants.hpp"
+#include "taut/large_vector.hpp"
 
 namespace taut::detail {
 
-// Per-edge entries allocated zeroed by the system (calloc: pages are mapped when first written),
-// grown only and reused by later queries, with a stamp that each entry compares with its own to
-// tell whether the current use wrote it: starting a use neither clears nor touches the entries it
-// does not use. Stamps run 1 .. kStamps - 1; when they wrap the array is cleared once.
+// Per-edge entries allocated zeroed by the system (pages are mapped when first written), grown
+// only and reused by later queries, with a stamp that each entry compares with its own to tell
+// whether the current use wrote it: starting a use neither clears nor touches the entries it
+// does not use. Stamps run 1 .. kStamps - 1; when they wrap the array is cleared once. A big
+// array is a huge-page mapping (taut/large_vector.hpp): a query on a 1024^2 map touches entries
+// all over 10-20 MB of them, and in 4 KiB pages the first queries in a workspace paid a fault
+// for each (tens of milliseconds on a VM).
 template <class Entry>
 class StampedArray {
  public:
@@ -23,9 +27,11 @@ class StampedArray {
   // Starts a use over `n` entries.
   void reset(size_t n) {
     if (n > size_) {
-      std::free(data_);
-      size_ = 0;  // stays empty if the allocation fails
-      data_ = static_cast<Entry*>(std::calloc(n, sizeof(Entry)));
+      release();
+      if (n > size_t(-1) / sizeof(Entry)) throw std::bad_alloc();
+      const size_t bytes = n * sizeof(Entry);
+      data_ = static_cast<Entry*>(bytes >= kLargeAllocationBytes ? map_large(bytes)
+                                                                 : std::calloc(n, sizeof(Entry)));
       if (!data_) throw std::bad_alloc();
       size_ = n;
       stamp_ = 0;
@@ -42,9 +48,19 @@ class StampedArray {
   StampedArray() = default;
   StampedArray(const StampedArray&) = delete;
   StampedArray& operator=(const StampedArray&) = delete;
-  ~StampedArray() { std::free(data_); }
+  ~StampedArray() { release(); }
 
  private:
+  // Frees the entries; the array is empty after (also when a larger allocation then fails).
+  void release() {
+    if (data_ && size_ * sizeof(Entry) >= kLargeAllocationBytes) {
+      unmap_large(data_, size_ * sizeof(Entry));
+    } else {
+      std::free(data_);
+    }
+    data_ = nullptr;
+    size_ = 0;
+  }
   Entry* data_ = nullptr;
   size_t size_ = 0;
   uint32_t stamp_ = 0;
