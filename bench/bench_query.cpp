@@ -278,7 +278,15 @@ int run_set(const ProblemSet& set) {
       problems.push_back({name, "pair " + std::to_string(made), a, b});
       ++made;
     }
+    // One untimed query first: the workspace's per-edge arrays get their pages then (a fresh
+    // process pays that once; `taut paths` reports it in its own timing).
     taut::Workspace ws;
+    if (!problems.empty()) {
+      taut::QueryOptions warm;
+      warm.k = 2;
+      warm.budget.time_limit_ms = limit_ms;
+      (void)taut::find_paths(g, problems.front().start, problems.front().goal, warm, ws);
+    }
     for (int k : ks)
       for (const Problem& p : problems) {
         taut::QueryOptions opt;

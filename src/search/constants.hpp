@@ -10,6 +10,8 @@ namespace taut::detail {
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kGoal = kNone - 1;  // vertex id of a complete path's last entry
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The backward heuristic search's entries with this bit are batches (search/heuristic.cpp).
+constexpr uint32_t kBatch = 1u << 31;
 // PartialPath::level beyond the budget levels: the simplicity-aware bound is exact; the path has
 // no simple completion; it was checked for that after its expansion and has one; one of its
 // children was found dead.

@@ -158,6 +158,11 @@ QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
     if (r.x0 > r.x1 || r.y0 > r.y1)
       throw std::invalid_argument("avoid rectangle has x0 > x1 or y0 > y1");
 
+  // The heuristic's search tells its batches by the top bit of an edge id (search/heuristic.cpp):
+  // 2^31 directed edges (some 60 GB of graph) are beyond it.
+  if (graph.edge_count() * 2 >= detail::kBatch)
+    throw std::length_error("the graph has " + std::to_string(graph.edge_count() * 2) +
+                            " directed edges; the search takes fewer than 2^31");
   QueryResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto ms_since = [](auto t) {

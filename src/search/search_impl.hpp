@@ -291,7 +291,19 @@ class Search {
   // it has taken `cap` edges (always one step at least), adding the edges it took to `steps`;
   // false when the budget stopped it.
   bool advance(EdgeId e, NodeId w, double need, uint64_t cap, uint64_t& steps);
-  bool backward_step();
+  // Takes the backward search's next entry that settles an edge; returns how many edges it
+  // settled, 0 when the search is over or the budget stopped it.
+  uint32_t backward_step();
+  // Queues the batch of the edges that settled edge e = u -> v continues (docs in
+  // heuristic.cpp), at key h(e) + |start u|; `floor`, the key that settled e, keeps the queue
+  // monotone where rounding would put it below.
+  void push_batch(EdgeId e, uint64_t floor) {
+    const EdgeId r = g_.reverse(e);
+    if (g_.succ_begin(r) == g_.succ_end(r)) return;  // nothing continues along e
+    const uint64_t key =
+        RadixHeap::key_of(ws_.h.h(e) + g_.length(e) + from_start(g_.target(r)));
+    ws_.backward.push(std::max(key, floor), e | kBatch);
+  }
   // Every edge not settled has key h + |start w| at least this.
   double frontier() const { return RadixHeap::value_of(ws_.backward.last()); }
   void best_first();
@@ -376,9 +388,11 @@ inline bool Search::advance(EdgeId e, NodeId w, double need, uint64_t cap, uint6
   const double limit = need + from_start(w);
   uint64_t n = 0;
   do {
-    if (!backward_step()) return !stopped_;
-  } while (!ws_.h.settled(e) && frontier() <= limit && ++n < cap);
-  steps += n + 1;
+    const uint32_t k = backward_step();
+    if (k == 0) return !stopped_;
+    n += k;
+  } while (!ws_.h.settled(e) && frontier() <= limit && n < cap);
+  steps += n;
   return true;
 }
 
