@@ -182,7 +182,7 @@ int paper_mean(int k, int count, int reps) {
 }
 
 // A set of problems run at every K of `ks`, each with a time limit; prints the percentiles of
-// the query time (connect + search) per K (and per map width when the set spans several), the
+// the query time (connect + search) per K (and per map width with by_width), the
 // status counts and the slowest queries, and optionally every query to a TSV.
 struct ProblemSet {
   std::vector<int> ks;
@@ -191,6 +191,7 @@ struct ProblemSet {
   int shortest = 50, sampled = 0;
   int pairs = 0;      // seeded pairs of neighbouring free cells (8-neighbours) per map
   int min_width = 0;  // only maps at least this wide
+  bool by_width = false;  // percentiles per map width too
   double limit_ms = 1000;
   std::string only;  // only maps whose name contains this
   const char* rows_tsv = nullptr;
@@ -314,7 +315,7 @@ int run_set(const ProblemSet& set) {
   for (auto& [k, rs] : rows) {
     // Every map, then each width on its own when there are several.
     std::vector<int> groups{0};
-    if (widths.size() > 1) groups.insert(groups.end(), widths.begin(), widths.end());
+    if (set.by_width && widths.size() > 1) groups.insert(groups.end(), widths.begin(), widths.end());
     for (int w : groups) {
       std::vector<double> t;
       size_t reached = 0, exhausted = 0, other = 0, slow = 0;
@@ -396,6 +397,7 @@ int main(int argc, char** argv) {
       set.sampled = sampled > 0 ? sampled : 100;
       set.rows_tsv = i + 3 < argc ? argv[i + 3] : nullptr;
       set.min_width = 512;
+      set.by_width = true;
       set.limit_ms = 10000;
       return run_set(set);
     }
