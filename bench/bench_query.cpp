@@ -192,6 +192,7 @@ struct ProblemSet {
   int pairs = 0;      // seeded pairs of neighbouring free cells (8-neighbours) per map
   int min_width = 0;  // only maps at least this wide
   bool by_width = false;  // percentiles per map width too
+  int reps = 1;           // runs per query, the fastest counted
   double limit_ms = 1000;
   std::string only;  // only maps whose name contains this
   const char* rows_tsv = nullptr;
@@ -243,10 +244,11 @@ int run_set(const ProblemSet& set) {
   }
   const taut::bench::MachineInfo mi = taut::bench::machine_info();
   std::printf("# %s, %u cores, %s, %s; %d %s problems per scenario file, %d neighbouring "
-              "pairs per map, time limit %.0f ms\n",
+              "pairs per map, time limit %.0f ms, the fastest of %d runs each\n",
               mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(),
               set.sampled > 0 ? set.sampled : set.shortest,
-              set.sampled > 0 ? "evenly sampled" : "shortest", set.pairs, limit_ms);
+              set.sampled > 0 ? "evenly sampled" : "shortest", set.pairs, limit_ms,
+              std::max(1, set.reps));
   struct Row {
     double ms;
     std::string map, origin;
@@ -293,11 +295,18 @@ int run_set(const ProblemSet& set) {
         taut::QueryOptions opt;
         opt.k = k;
         opt.budget.time_limit_ms = limit_ms;
-        const auto t0 = std::chrono::steady_clock::now();
-        const taut::QueryResult r = taut::find_paths(g, p.start, p.goal, opt, ws);
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
+        // The fastest of `reps` runs (the answer is the same each time): on a shared machine a
+        // single run measures the other jobs as much as the query.
+        taut::QueryResult r;
+        double ms = 0;
+        for (int rep = 0; rep < std::max(1, set.reps); ++rep) {
+          const auto t0 = std::chrono::steady_clock::now();
+          r = taut::find_paths(g, p.start, p.goal, opt, ws);
+          const double t =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+          ms = rep == 0 ? t : std::min(ms, t);
+        }
         rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, grid.width(), r.status,
                            r.paths.size(),
                            r.stats.simple_bounds, r.stats.simple_bound_steps,
@@ -389,13 +398,15 @@ int main(int argc, char** argv) {
     }
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--large") == 0) {
-      // --large [MAP_SUBSTRING [SAMPLES [ROWS_TSV]]]
+      // --large [MAP_SUBSTRING [SAMPLES [REPS [ROWS_TSV]]]]
       ProblemSet set;
       set.ks = {10, 320};
       set.only = i + 1 < argc ? argv[i + 1] : "";
       const int sampled = i + 2 < argc ? std::atoi(argv[i + 2]) : 100;
       set.sampled = sampled > 0 ? sampled : 100;
-      set.rows_tsv = i + 3 < argc ? argv[i + 3] : nullptr;
+      const int reps = i + 3 < argc ? std::atoi(argv[i + 3]) : 3;
+      set.reps = reps > 0 ? reps : 3;
+      set.rows_tsv = i + 4 < argc ? argv[i + 4] : nullptr;
       set.min_width = 512;
       set.by_width = true;
       set.limit_ms = 10000;
