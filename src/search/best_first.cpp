@@ -98,17 +98,19 @@ void Search::best_first() {
         if (stopped_) return;
         if (b != kInf && !exact && level >= 2) ++ladder_;
         if (b == kInf) {
-          // Its siblings may all be dead for the same reason: once two of them are, check the
-          // ancestors that were expanded without a bound, each once, with a budget of twice
-          // what this proof took, and mark the dead ones.
+          // Its siblings may all be dead for the same reason: once two of them are, or at once
+          // when this proof was long (a sibling's would be as long), check the ancestors that
+          // were expanded without a bound, each once, with a budget of twice what this proof
+          // took, and mark the dead ones.
           if (pp.parent == kNone) continue;
           PartialPath& parent = ws_.arena[pp.parent];
-          if (parent.level == 0) {
+          const uint64_t proof = res_.stats.simple_bound_steps - steps_before;
+          if (parent.level == 0 && proof < kLongProof) {
             parent.level = kOneDeadChild;
             continue;
           }
-          if (parent.level != kOneDeadChild) continue;
-          const uint64_t budget = 2 * (res_.stats.simple_bound_steps - steps_before) + kBoundBudget;
+          if (parent.level != kOneDeadChild && parent.level != 0) continue;
+          const uint64_t budget = 2 * proof + kBoundBudget;
           for (uint32_t up = pp.parent;
                up != kNone && (ws_.arena[up].level == 0 || ws_.arena[up].level == kOneDeadChild);
                up = ws_.arena[up].parent) {

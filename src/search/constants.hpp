@@ -24,6 +24,9 @@ constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
+// A path proved dead in at least this many steps of its bound gets its ancestors checked at once
+// (search/best_first.cpp), not after a second dead sibling.
+constexpr uint64_t kLongProof = 4096;
 // Raises at the third budget (without a new path or dead region) before that budget grows.
 constexpr uint32_t kLadder = 4;
 // simple_bound passes each of at most this many vertices at most once.
