@@ -25,8 +25,8 @@ constexpr uint32_t kLongContinuation = 4096;
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
 // Start and goal at least this far apart (in cells) count as far apart: the simplicity-aware
-// bound waits for simple_bound_after expansions even when the start sees the goal, and for
-// kFarBoundFactor times that when it does not (search/connect.cpp).
+// bound waits for kFarBoundFactor times simple_bound_after expansions, whether or not the start
+// sees the goal (search/connect.cpp).
 constexpr double kFarApart = 32;
 constexpr uint64_t kFarBoundFactor = 4;
 // A path proved dead in at least this many steps of its bound gets its ancestors checked at once
