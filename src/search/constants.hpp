@@ -18,6 +18,9 @@ constexpr uint32_t kBatch = 1u << 31;
 constexpr uint32_t kExact = 255, kDead = 254, kChecked = 253, kOneDeadChild = 252;
 // Partial paths up to this depth keep the box of all their points (one box test ends a walk);
 // deeper ones the box of a Fenwick block, so a walk down a long path skips far parts.
+constexpr uint32_t kFlatBoxDepth = 8;
+// The simplicity-aware bound copies the segments of a path up to this depth (at most 64: one bit
+// each in its bins); a deeper one is walked in the prefix tree.
 constexpr uint32_t kFlatDepth = 64;
 // continuation_touches follows at most this many segments.
 constexpr uint32_t kLongContinuation = 4096;

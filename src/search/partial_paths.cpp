@@ -33,7 +33,7 @@ bool Search::touches_path(uint32_t id, Point a, Point b, bool skip_last) const {
   while (k != kNone) {
     const PartialPath& node = arena[k];
     if (node.x1 < x0 || node.x0 > x1 || node.y1 < y0 || node.y0 > y1) {
-      if (node.depth <= kFlatDepth) return false;  // the box holds every point down to the start
+      if (node.depth <= kFlatBoxDepth) return false;  // the box holds every point down to the start
       k = ws_.jumps[k];
       continue;
     }

@@ -29,7 +29,7 @@ struct PartialPath {
   int32_t x, y;
   int32_t x0, y0, x1, y1;
   // The box covers the path's points from depth `depth & (depth - 1)` (a Fenwick decomposition
-  // of the path; from the start up to depth kFlatDepth) to here; Search::jump gives the partial
+  // of the path; from the start up to depth kFlatBoxDepth) to here; Search::jump gives the partial
   // path at that depth, so a walk down the path skips a block whose box misses a segment.
   Point at() const { return {x, y}; }
 };

@@ -89,7 +89,7 @@ struct Workspace::Impl {
     }
   };
   SegmentBins bound_bins;
-  std::vector<uint32_t> jumps;  // per partial path deeper than kFlatDepth: Search::jump
+  std::vector<uint32_t> jumps;  // per partial path deeper than kFlatBoxDepth: Search::jump
   // Its reachability searches over nodes, back from the goal and forward from the path's end:
   // a stamp per node (two a bound: one a side) and a queue each.
   std::vector<uint32_t> bound_node_seen;
@@ -252,7 +252,7 @@ class Search {
   [[gnu::always_inline]] inline void set_box(uint32_t id);
   // The partial path where the box of partial path id (expanded) begins; kNone: the start.
   uint32_t jump(uint32_t id) const {
-    return ws_.arena[id].depth <= kFlatDepth ? kNone : ws_.jumps[id];
+    return ws_.arena[id].depth <= kFlatBoxDepth ? kNone : ws_.jumps[id];
   }
   // Extends partial path id with every allowed successor; calls emit(child id, f).
   // With lazy, the no-loop test is left to the caller (done when the child is taken).
@@ -345,7 +345,7 @@ inline uint32_t Search::add(uint32_t parent, uint32_t depth, uint32_t vertex, ui
 
 inline void Search::set_box(uint32_t id) {
   PartialPath& p = ws_.arena[id];
-  const uint32_t d = p.depth, from = d <= kFlatDepth ? 0 : d & (d - 1);
+  const uint32_t d = p.depth, from = d <= kFlatBoxDepth ? 0 : d & (d - 1);
   int32_t x0 = p.x, y0 = p.y, x1 = p.x, y1 = p.y;
   // Points from depth `from` to d - 1: the blocks of the parent, its jump, ... down to `from`.
   uint32_t k = p.parent;
@@ -363,7 +363,7 @@ inline void Search::set_box(uint32_t id) {
     x1 = std::max(x1, ws_.arena[k].x), y1 = std::max(y1, ws_.arena[k].y);
   }
   p.x0 = x0, p.y0 = y0, p.x1 = x1, p.y1 = y1;
-  if (d > kFlatDepth) {
+  if (d > kFlatBoxDepth) {
     if (ws_.jumps.size() <= id) ws_.jumps.resize(size_t{id} + 1, kNone);
     ws_.jumps[id] = k;
   }
