@@ -29,7 +29,7 @@ void Search::connect() {
   // When the start sees the goal nearby, every other class loops back to it: the bound is tried
   // from the first expansion. Far apart, the other classes are detours around the obstacles
   // along the way, found steadily, and bounds cost more than the expansions they save (on a
-  // 1024^2 street map at K=320, 2-3x more): the bound waits 4x the usual count there.
+  // 1024^2 street map at K=320, 2-5x more): the bound waits 4x the usual count there.
   const bool far = map_length(s_, t_) >= kFarApart;
   bound_after_ = far ? opt_.simple_bound_after * kFarBoundFactor
                       : sees_directly_ ? 0 : opt_.simple_bound_after;

@@ -294,9 +294,9 @@ class Search {
   // Takes the backward search's next entry that settles an edge; returns how many edges it
   // settled, 0 when the search is over or the budget stopped it.
   uint32_t backward_step();
-  // Queues the batch of the edges that settled edge e = u -> v continues (docs in
-  // heuristic.cpp), at key h(e) + |start u|; `floor`, the key that settled e, keeps the queue
-  // monotone where rounding would put it below.
+  // Queues the batch of the edges that settled edge e = u -> v continues (heuristic.cpp): they
+  // end at u, so their key is h(e) + |u v| + |start u|; `floor`, the key that settled e, keeps
+  // the queue monotone where rounding would put it below.
   void push_batch(EdgeId e, uint64_t floor) {
     const EdgeId r = g_.reverse(e);
     if (g_.succ_begin(r) == g_.succ_end(r)) return;  // nothing continues along e
