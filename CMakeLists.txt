@@ -69,6 +69,7 @@ add_library(taut
   src/search/paper.cpp
   src/homotopy.cpp
   src/verify.cpp
+  src/query.cpp
   src/inflate.cpp
   src/trajectory.cpp
   src/world_frame.cpp

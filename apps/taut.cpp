@@ -27,6 +27,7 @@
 #include "taut/io/replay.hpp"
 #include "taut/io/svg.hpp"
 #include "taut/io/trajectory_json.hpp"
+#include "taut/query.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/trajectory.hpp"
@@ -120,21 +121,19 @@ void write_output(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path, 0, "error while writing file");
 }
 
+// A check of the query contract (taut/query.hpp), its message kept as a usage error.
+template <class F>
+auto usage_check(F&& check) -> decltype(check()) {
+  try {
+    return check();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 // "X,Y" with whole numbers, as in .scen files (X = column, Y = row).
 Cell parse_cell(const std::string& text, const std::string& option) {
-  const size_t comma = text.find(',');
-  long long v[2] = {0, 0};
-  bool ok = comma != std::string::npos;
-  for (int i = 0; i < 2 && ok; ++i) {
-    const char* b = text.data() + (i == 0 ? 0 : comma + 1);
-    const char* e = text.data() + (i == 0 ? comma : text.size());
-    const auto r = std::from_chars(b, e, v[i]);
-    ok = b != e && r.ec == std::errc() && r.ptr == e && v[i] >= 0 && v[i] <= Grid::kMaxSide;
-  }
-  if (!ok)
-    throw UsageError(option + ": expected X,Y with whole numbers 0.." +
-                     std::to_string(Grid::kMaxSide) + " (column,row), found '" + text + "'");
-  return {int(v[0]), int(v[1])};
+  return usage_check([&] { return query::parse_cell(text, option); });
 }
 
 // "X,Y" in metres (any finite numbers), for --frame world.
@@ -170,12 +169,8 @@ Cell world_end(const io::LoadedMap& map, const std::string& text, const std::str
 
 // A query end must be a free cell of the map: bad input (exit 3), naming option and map.
 void check_end(const Grid& grid, Cell c, const std::string& option, const std::string& map) {
-  if (!grid.in_bounds(c))
-    throw InputError(map, 0,
-                     option + " " + cell_text(c) + " is outside the " +
-                         std::to_string(grid.width()) + "x" + std::to_string(grid.height()) +
-                         " map");
-  if (grid.blocked(c)) throw InputError(map, 0, option + " " + cell_text(c) + " is a blocked cell");
+  const std::string problem = query::end_problem(grid, c);
+  if (!problem.empty()) throw InputError(map, 0, option + " " + cell_text(c) + " " + problem);
 }
 
 // ---- map options: every command that reads a map adds them here, in this one place ----
@@ -539,13 +534,7 @@ void validate_smooth_usage(const PathsCommand& c, const io::LoadedMap* map) {
 }
 
 AvoidRect parse_rect(const std::string& text) {
-  AvoidRect r;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r.x0, &r.y0, &r.x1, &r.y1, &tail) != 4)
-    throw UsageError("--avoid expects X0,Y0,X1,Y1 (four whole numbers), found '" + text + "'");
-  if (r.x0 > r.x1 || r.y0 > r.y1)
-    throw UsageError("--avoid " + text + ": X0 must not exceed X1, nor Y0 exceed Y1");
-  return r;
+  return usage_check([&] { return query::parse_rect(text, "--avoid"); });
 }
 
 // --avoid X0,Y0,X1,Y1 in metres (--frame world): four finite numbers, X0 < X1 and Y0 < Y1.
@@ -599,39 +588,36 @@ std::vector<AvoidRect> avoid_cells(const std::vector<std::string>& avoid, bool w
   return out;
 }
 
-// No -k with a length bound asks for every class within it.
-bool all_within_bound(const PathsCommand& c) {
-  return c.max_length_ratio > 0 && c.cmd->count("-k") == 0;
-}
-
-// --min-obstacle in cells: an area in m^2 on a map with a world frame, else cells; obstacles of
-// fewer cells than the result are small (cells < AREA / resolution^2 exactly when cells <
-// ceil(AREA / resolution^2)).
+// --min-obstacle in cells: an area in m^2 on a map with a world frame, else cells.
 size_t min_obstacle_cells(const PathsCommand& c, const io::LoadedMap& map) {
-  const double cells = map.frame ? c.min_obstacle / (map.frame->resolution * map.frame->resolution)
-                                 : c.min_obstacle;
-  return cells >= double(SIZE_MAX / 2) ? SIZE_MAX / 2 : size_t(std::ceil(cells));
+  const double cell_area = map.frame ? map.frame->resolution * map.frame->resolution : 1.0;
+  return usage_check([&] { return query::min_obstacle_cells(c.min_obstacle, cell_area, "--min-obstacle"); });
 }
 
+// The options as the query contract takes them (taut/query.hpp); validate_paths_usage has
+// checked each range already.
 QueryOptions query_options(const PathsCommand& c, const std::vector<AvoidRect>& avoid) {
-  QueryOptions q;
-  q.k = c.k;
-  q.unlimited_k = all_within_bound(c);
-  q.search = parse_search_kind(c.search);
-  q.budget.time_limit_ms = c.time_limit_ms;
-  q.budget.max_memory_mb = size_t(c.max_memory_mb);
-  q.budget.max_partial_paths = size_t(c.max_partial);
-  q.constraints.max_turn_deg = c.max_turn;
-  q.constraints.max_length_ratio = c.max_length_ratio;
-  q.constraints.avoid = avoid;
-  return q;
+  return usage_check([&] {
+    QueryOptions q;
+    q.k = query::check_k(c.k, "-k");
+    q.unlimited_k = query::all_classes(c.cmd->count("-k") != 0, c.max_length_ratio);
+    q.search = query::parse_search(c.search, "--search");
+    q.budget.time_limit_ms = query::check_time_limit(c.time_limit_ms, "--time-limit");
+    q.budget.max_memory_mb = query::check_max_memory((long long)c.max_memory_mb, "--max-memory");
+    q.budget.max_partial_paths = query::check_max_partial(c.max_partial, "--max-partial");
+    if (c.cmd->count("--max-turn"))
+      q.constraints.max_turn_deg = query::check_max_turn(c.max_turn, "--max-turn");
+    if (c.cmd->count("--max-length-ratio"))
+      q.constraints.max_length_ratio =
+          query::check_max_length_ratio(c.max_length_ratio, "--max-length-ratio");
+    q.constraints.avoid = avoid;
+    return q;
+  });
 }
 
 void validate_paths_usage(const PathsCommand& c) {
-  if (c.k < 1) throw UsageError("-k must be at least 1, found " + std::to_string(c.k));
-  if (!(c.time_limit_ms >= 0))
-    throw UsageError("--time-limit must be 0 (none) or a positive number of ms, found " +
-                     format("%g", c.time_limit_ms));
+  usage_check([&] { query::check_k(c.k, "-k"); });
+  usage_check([&] { query::check_time_limit(c.time_limit_ms, "--time-limit"); });
   if (c.cmd->count("--max-partial")) {
     // CLI11 saturates an integer beyond long long to its largest value instead of refusing it.
     const std::string text = c.cmd->get_option("--max-partial")->as<std::string>();
@@ -640,18 +626,13 @@ void validate_paths_usage(const PathsCommand& c) {
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
       throw UsageError("Could not convert: --max-partial = " + text + " (see taut --help)");
   }
-  if (c.max_partial < 0)
-    throw UsageError(
-        "--max-partial must be 0 (none) or a positive number of partial paths, "
-        "found " +
-        std::to_string(c.max_partial));
-  if (c.cmd->count("--max-turn") && !(c.max_turn > 0 && c.max_turn <= 180))
-    throw UsageError("--max-turn must be in (0, 180] degrees, found " + format("%g", c.max_turn));
-  if (c.cmd->count("--max-length-ratio") && !(c.max_length_ratio >= 1))
-    throw UsageError("--max-length-ratio must be at least 1, found " +
-                     format("%g", c.max_length_ratio));
-  if (!std::isfinite(c.min_obstacle) || c.min_obstacle < 0)
-    throw UsageError("--min-obstacle must be an area >= 0, found " + format("%g", c.min_obstacle));
+  usage_check([&] {
+    query::check_max_partial(c.max_partial, "--max-partial");
+    if (c.cmd->count("--max-turn")) query::check_max_turn(c.max_turn, "--max-turn");
+    if (c.cmd->count("--max-length-ratio"))
+      query::check_max_length_ratio(c.max_length_ratio, "--max-length-ratio");
+    query::min_obstacle_cells(c.min_obstacle, 1, "--min-obstacle");
+  });
   avoid_cells(c.avoid, c.frame == "world", nullptr);
   if (c.scen.empty()) {
     if (c.start.empty()) throw UsageError("--start X,Y is required (or --scen FILE)");
@@ -748,7 +729,7 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
     total += ms;
     with_paths += !r.paths.empty();
     rows.row(std::to_string(i) + "\t" + cell_text(p.start) + "\t" + cell_text(p.goal) + "\t" +
-             (all_within_bound(c) ? std::string("all") : std::to_string(c.k)) + "\t" +
+             (query::all_classes(c.cmd->count("-k") != 0, c.max_length_ratio) ? std::string("all") : std::to_string(c.k)) + "\t" +
              std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) + "\t" +
              (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
              (r.paths.empty() ? "-" : format("%.6f", r.paths.back().length)) + "\t" +
@@ -800,8 +781,8 @@ int run_paths(const PathsCommand& c) {
   a.height = map.grid.height();
   a.start = *start;
   a.goal = *goal;
-  a.k = all_within_bound(c) ? 0 : c.k;
-  a.search = parse_search_kind(c.search);
+  a.k = query::all_classes(c.cmd->count("-k") != 0, c.max_length_ratio) ? 0 : c.k;
+  a.search = query::parse_search(c.search, "--search");
   QueryOptions q = query_options(c, avoid);
   q.min_obstacle_cells = min_obstacle_cells(c, map);
   a.result = find_paths(g.graph, *start, *goal, q);

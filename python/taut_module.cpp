@@ -26,6 +26,7 @@
 #include "taut/homotopy.hpp"
 #include "taut/io/graph_file.hpp"
 #include "taut/io/map_loader.hpp"
+#include "taut/query.hpp"
 #include "taut/search.hpp"
 #include "taut/tangent_graph.hpp"
 #include "taut/trajectory.hpp"
@@ -264,9 +265,7 @@ std::optional<std::pair<double, double>> finite_pair(const py::handle& v) {
 }
 
 void check_free(const Grid& grid, Cell c, const std::string& text) {
-  if (!grid.in_bounds(c))
-    throw py::value_error(text + " is outside the " + size_text(grid) + " map");
-  if (grid.blocked(c)) throw py::value_error(text + " is a blocked cell");
+  query::check_end(grid, c, text);  // std::invalid_argument: a ValueError
 }
 
 // A query end: a cell (x, y), or with a world frame a point in metres (the cell under it, as
@@ -330,8 +329,7 @@ std::vector<AvoidRect> avoid_arg(const py::handle& v, const WorldFrame* world) {
       if (!ok)
         throw py::type_error(at + "must be four finite numbers (x0, y0, x1, y1) in metres, got " +
                              repr_text(r));
-      if (q[0] > q[2] || q[1] > q[3])
-        throw py::value_error(at + repr_text(r) + ": x0 must not exceed x1, nor y0 exceed y1");
+      query::check_rect(q[0], q[1], q[2], q[3], at + repr_text(r));
       const CellBox b = world->cells_covering(q[0], q[1], q[2], q[3]);
       if (b.empty()) continue;  // a rectangle without area covers no cell's interior
       const AvoidRect a{b.x0, b.y0, b.x1, b.y1};
@@ -354,9 +352,9 @@ std::vector<AvoidRect> avoid_arg(const py::handle& v, const WorldFrame* world) {
     if (!ok)
       throw py::type_error(at + "must be four whole numbers (x0, y0, x1, y1) in cells, got " +
                            repr_text(r));
-    if (q[0] > q[2] || q[1] > q[3])
-      throw py::value_error(at + repr_text(r) + ": x0 must not exceed x1, nor y0 exceed y1");
-    out.push_back({int(q[0]), int(q[1]), int(q[2]), int(q[3])});
+    const AvoidRect a{int(q[0]), int(q[1]), int(q[2]), int(q[3])};
+    query::check_rect(a, at + repr_text(r));
+    out.push_back(a);
   }
   return out;
 }
@@ -534,37 +532,30 @@ QueryResult run_search(const TangentGraph& graph, Cell s, Cell t, QueryOptions q
   return result;
 }
 
-// The answer of Graph.find_paths. Every option is checked here with the CLI's ranges (apps/
-// taut.cpp, `taut paths`), named as the keyword is.
+// The answer of Graph.find_paths. Every option is checked by the query contract
+// (taut/query.hpp), as `taut paths` checks it, named as the keyword is; its
+// std::invalid_argument reaches Python as a ValueError.
 PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std::optional<int> k,
               const std::string& search, double time_limit_ms, long long max_memory_mb,
               long long max_partial_paths, const EventArg& cancel, std::optional<double> max_turn,
               std::optional<double> max_length_ratio, const RectsArg& avoid,
               const std::string& frame, double min_obstacle) {
-  if (k && *k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(*k));
-  if (search != "best" && search != "paper")
-    throw py::value_error("search must be 'best' or 'paper', got '" + search + "'");
-  if (!(time_limit_ms >= 0))
-    throw py::value_error("time_limit_ms must be 0 (none) or a positive number of ms, got " +
-                          num_text(time_limit_ms));
-  if (max_memory_mb < 0)
-    throw py::value_error("max_memory_mb must be 0 (none) or positive, got " +
-                          std::to_string(max_memory_mb));
-  if (max_memory_mb > (1LL << 24))
-    throw py::value_error("max_memory_mb must be at most 16777216 (16 TiB), got " +
-                          std::to_string(max_memory_mb));
-  if (max_partial_paths < 0)
-    throw py::value_error("max_partial_paths must be 0 (none) or a positive number of partial "
-                          "paths, got " + std::to_string(max_partial_paths));
-  if (max_turn && !(*max_turn > 0 && *max_turn <= 180))
-    throw py::value_error("max_turn must be in (0, 180] degrees, got " + num_text(*max_turn));
-  if (max_length_ratio && !(*max_length_ratio >= 1))
-    throw py::value_error("max_length_ratio must be at least 1, got " +
-                          num_text(*max_length_ratio));
+  QueryOptions q;
+  // Without k: 10, or every class within the bound when there is one (as `taut paths` without
+  // -k).
+  q.k = k ? query::check_k(*k, "k") : query::kDefaultK;
+  q.search = query::parse_search(search, "search");
+  q.budget.time_limit_ms = query::check_time_limit(time_limit_ms, "time_limit_ms");
+  q.budget.max_memory_mb = query::check_max_memory(max_memory_mb, "max_memory_mb");
+  q.budget.max_partial_paths = query::check_max_partial(max_partial_paths, "max_partial_paths");
+  if (max_turn) q.constraints.max_turn_deg = query::check_max_turn(*max_turn, "max_turn");
+  if (max_length_ratio)
+    q.constraints.max_length_ratio =
+        query::check_max_length_ratio(*max_length_ratio, "max_length_ratio");
+  q.unlimited_k = query::all_classes(k.has_value(), q.constraints.max_length_ratio);
   if (frame != "grid" && frame != "world")
     throw py::value_error("frame must be 'grid' (cells) or 'world' (metres), got '" + frame + "'");
-  if (!std::isfinite(min_obstacle) || min_obstacle < 0)
-    throw py::value_error("min_obstacle must be an area >= 0, got " + num_text(min_obstacle));
+  query::min_obstacle_cells(min_obstacle, 1, "min_obstacle");
   const WorldFrame* world_frame = g.map && g.map->frame ? &*g.map->frame : nullptr;
   if (frame == "world" && !world_frame)
     throw py::value_error(
@@ -576,22 +567,11 @@ PyResult find(const PyGraph& g, const PointArg& start, const PointArg& goal, std
   const Grid& grid = g.graph->grid();
   const Cell s = end_arg(start.obj, "start", grid, in_metres);
   const Cell t = end_arg(goal.obj, "goal", grid, in_metres);
-  QueryOptions q;
-  // Without k: 10, or every class within the bound when there is one (as `taut paths` without
-  // -k).
-  q.k = k.value_or(10);
-  q.unlimited_k = !k && max_length_ratio;
-  q.search = parse_search_kind(search);
-  q.budget.time_limit_ms = time_limit_ms;
-  q.budget.max_memory_mb = size_t(max_memory_mb);
-  q.budget.max_partial_paths = size_t(max_partial_paths);
-  q.constraints.max_turn_deg = max_turn.value_or(0);
-  q.constraints.max_length_ratio = max_length_ratio.value_or(0);
   q.constraints.avoid = avoid_arg(avoid.obj, in_metres);
-  // An area in m^2 with frame='world', else cells (obstacles of fewer cells are small).
-  const double min_cells =
-      in_metres ? min_obstacle / (in_metres->resolution * in_metres->resolution) : min_obstacle;
-  q.min_obstacle_cells = min_cells >= 1e15 ? size_t{1} << 50 : size_t(std::ceil(min_cells));
+  // An area in m^2 with frame='world', else cells.
+  q.min_obstacle_cells = query::min_obstacle_cells(
+      min_obstacle, in_metres ? in_metres->resolution * in_metres->resolution : 1.0,
+      "min_obstacle");
   if (!cancel.obj.is_none() && !py::hasattr(cancel.obj, "is_set"))
     throw py::type_error("cancel must have an is_set() method (a threading.Event), got " +
                          repr_text(cancel.obj));
@@ -705,13 +685,13 @@ py::list smooth(const PyGraph& g, const py::object& paths, double clearance,
   }
   std::vector<Path> list;
   for (const py::handle item : paths) list.push_back(path_arg(item, list.size()));
-  const double min_cells =
-      frame == "world" ? min_obstacle / (world->resolution * world->resolution) : min_obstacle;
+  const size_t min_cells = query::min_obstacle_cells(
+      min_obstacle, frame == "world" ? world->resolution * world->resolution : 1.0,
+      "min_obstacle");
   std::vector<Trajectory> ts;
   {
     py::gil_scoped_release release;
-    const TrajectoryPlanner planner(g.graph->grid(),
-                                    min_cells >= 1e15 ? size_t{1} << 50 : size_t(std::ceil(min_cells)));
+    const TrajectoryPlanner planner(g.graph->grid(), min_cells);
     ts = planner.plan_all(list, o, unsigned(threads));
   }
   py::list out;

@@ -8,6 +8,7 @@
 
 #include "taut/geometry.hpp"
 #include "taut/homotopy.hpp"
+#include "taut/query.hpp"
 
 namespace taut {
 
@@ -225,12 +226,8 @@ VerifyReport verify_answer(const Grid& grid, Cell start, Cell goal,
                            const std::vector<Path>& paths) {
   VerifyReport report;
   for (const auto& [name, c] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
-    if (!grid.in_bounds(c))
-      report.problems.push_back(std::string(name) + " " + cell(c) + " is outside the " +
-                                std::to_string(grid.width()) + "x" + std::to_string(grid.height()) +
-                                " map");
-    else if (grid.blocked(c))
-      report.problems.push_back(std::string(name) + " " + cell(c) + " is a blocked cell");
+    const std::string problem = query::end_problem(grid, c);
+    if (!problem.empty()) report.problems.push_back(std::string(name) + " " + cell(c) + " " + problem);
   }
   if (!report.ok()) return report;
 

@@ -25,6 +25,7 @@ set(TAUT_TESTS
   test_map_loader
   test_limits
   test_trajectory
+  test_query
 )
 foreach(t IN LISTS TAUT_TESTS)
   add_executable(${t} ${t}.cpp)

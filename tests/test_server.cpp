@@ -425,15 +425,15 @@ TEST(Server, BadRequestsGet400WithAMessage) {
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=1,1&goal=2,1").find("start 1,1 is a blocked cell"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=0").find("k must be in 1..1000"),
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=0").find("k must be at least 1, found 0"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=1001").find("k must be in 1..1000"),
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=1001").find("k must be at most 1000"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=ten").find("expected a whole number"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=2.5").find("expected a whole number"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&search=dfs").find("best or paper"),
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&search=dfs").find("search must be 'best' or 'paper'"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&K=3").find("unknown parameter 'K'"),
             std::string::npos);
@@ -447,8 +447,14 @@ TEST(Server, BadRequestsGet400WithAMessage) {
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_length_ratio=0.5").find("at least 1"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=181").find("0..180"), std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&avoid=1,1,0,0").find("X0 <= X1"),
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=181").find("(0, 180]"),
+            std::string::npos);
+  // As on the command line and in Python: a constraint given is on; leaving it out turns it off.
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=0").find("(0, 180]"),
+            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_length_ratio=0").find("at least 1"),
+            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&avoid=1,1,0,0").find("X0 must not exceed X1"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&avoid=1,1,2").find("X0,Y0,X1,Y1"),
             std::string::npos);

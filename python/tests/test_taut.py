@@ -183,16 +183,16 @@ def test_world_frame_of_array_maps():
     (lambda g: g.find_paths((5, 5), (6, 8), max_partial_paths=-1), ValueError,
      r"max_partial_paths must be 0 \(none\) or a positive"),
     (lambda g: g.find_paths((5, 5), (6, 8), max_turn=0), ValueError,
-     r"max_turn must be in \(0, 180\] degrees, got 0"),
+     r"max_turn must be in \(0, 180\] degrees, found 0"),
     (lambda g: g.find_paths((5, 5), (6, 8), max_turn=181), ValueError, "max_turn"),
     (lambda g: g.find_paths((5, 5), (6, 8), max_turn=float("nan")), ValueError, "max_turn"),
     (lambda g: g.find_paths((5, 5), (6, 8), max_length_ratio=0.5), ValueError,
-     "max_length_ratio must be at least 1, got 0.5"),
+     "max_length_ratio must be at least 1, found 0.5"),
     (lambda g: g.find_paths((5, 5), (6, 8), avoid=[(1, 2, 3)]), TypeError,
      r"avoid\[0\] must be four whole numbers"),
     (lambda g: g.find_paths((5, 5), (6, 8), avoid=[(1, 2, 3, 4.5)]), TypeError, "whole numbers"),
     (lambda g: g.find_paths((5, 5), (6, 8), avoid=[(0, 0, 1, 1), (3, 2, 1, 4)]), ValueError,
-     r"avoid\[1\] \(3, 2, 1, 4\): x0 must not exceed x1"),
+     r"avoid\[1\] \(3, 2, 1, 4\): X0 must not exceed X1"),
     (lambda g: g.find_paths((5, 5), (6, 8), avoid=[(0, 0, 1, 2 ** 40)]), TypeError, "whole"),
     (lambda g: g.find_paths((5, 5), (6, 8), avoid=5), TypeError, "sequence of rectangles"),
     (lambda g: g.find_paths((5, 5), (6, 8), frame="sky"), ValueError,
@@ -433,7 +433,7 @@ def test_world_frame_start_goal_and_avoid_in_metres(office):
     assert [p.length for p in in_metres] == [p.length for p in in_cells]
     assert [p.length for p in in_cells] != [p.length for p in graph.find_paths((5, 5), (35, 25),
                                                                                  k=5)]
-    with pytest.raises(ValueError, match="x0 must not exceed x1"):
+    with pytest.raises(ValueError, match="X0 must not exceed X1"):
         graph.find_paths((-1.45, 3.45), (1.55, 1.45), avoid=[(0.5, 1.9, 0.0, 3.0)],
                          frame="world")
     assert m.frame.cells_covering(*box) == (20, 10, 24, 20)

@@ -1,71 +1,27 @@
 // common.hpp (private to the baselines): query checks, the time/cancel budget, path assembly.
 #pragma once
 
-#include <atomic>
-#include <chrono>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "options.hpp"
 #include "taut/geometry.hpp"
 #include "taut/grid.hpp"
 #include "taut/path.hpp"
+#include "taut/query.hpp"
 #include "taut/search.hpp"
+#include "termination.hpp"
 
 namespace taut::baselines::detail {
 
+/// The query contract's checks (taut/query.hpp): free ends, k >= 1.
 inline void validate_query(const Grid& grid, Cell start, Cell goal, const BaselineOptions& o) {
-  auto check = [&](Cell c, const char* what) {
-    if (!grid.in_bounds(c))
-      throw std::invalid_argument(std::string(what) + " (" + std::to_string(c.x) + "," +
-                                  std::to_string(c.y) + ") is outside the map");
-    if (grid.blocked(c))
-      throw std::invalid_argument(std::string(what) + " (" + std::to_string(c.x) + "," +
-                                  std::to_string(c.y) + ") is blocked");
-  };
-  check(start, "start");
-  check(goal, "goal");
-  if (o.k < 1) throw std::invalid_argument("k must be at least 1");
+  QueryOptions q;
+  q.k = o.k;
+  query::validate(grid, start, goal, q);
 }
 
-/// Wall-clock and cancel budget, polled cheaply: the clock is read every `stride` polls.
-class Budget {
- public:
-  explicit Budget(const BaselineOptions& o, unsigned stride = 256)
-      : t0_(std::chrono::steady_clock::now()),
-        limit_ms_(o.budget.time_limit_ms),
-        cancel_(o.budget.cancel),
-        stride_(stride) {}
-  /// True when the search must stop; `why` is set to time_limit or cancelled.
-  bool stop(Status& why) {
-    if (++polls_ < stride_) return false;
-    polls_ = 0;
-    return stop_now(why);
-  }
-  bool stop_now(Status& why) {
-    if (cancel_ && cancel_->load(std::memory_order_relaxed)) {
-      why = Status::cancelled;
-      return true;
-    }
-    if (limit_ms_ > 0 && elapsed_ms() >= limit_ms_) {
-      why = Status::time_limit;
-      return true;
-    }
-    return false;
-  }
-  double elapsed_ms() const {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
-        .count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point t0_;
-  double limit_ms_;
-  const std::atomic<bool>* cancel_;
-  unsigned stride_;
-  unsigned polls_ = 0;
-};
+/// The time and cancel budget, as every search polls it.
+using Termination = taut::detail::Termination;
 
 /// A Path from polyline points: drops interior points where the polyline runs straight on (the
 /// merged segment is the union of legal segments, so still legal, and crosses the same rays), and

@@ -131,7 +131,7 @@ QueryResult HomotopyAStar::find_paths(Cell start, Cell goal, const BaselineOptio
   const Impl& m = *impl_;
   const Grid& g = m.grid;
   detail::validate_query(g, start, goal, options);
-  detail::Budget budget(options);
+  detail::Termination budget(options.budget);
   QueryResult result;
   if (m.regions.label(start) != m.regions.label(goal)) {
     result.reachable = false;

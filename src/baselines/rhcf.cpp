@@ -513,7 +513,7 @@ QueryResult Rhcf::find_paths(Cell start, Cell goal, const BaselineOptions& optio
   const Impl& m = *impl_;
   const Grid& g = m.grid;
   detail::validate_query(g, start, goal, options);
-  detail::Budget budget(options, 16);
+  detail::Termination budget(options.budget, 16);
   QueryResult result;
   result.status = Status::exhausted;
   if (m.regions.label(start) != m.regions.label(goal)) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "taut/errors.hpp"
+#include "taut/query.hpp"
 
 namespace taut::io {
 
@@ -300,11 +301,8 @@ void validate_scenario(const std::vector<ScenarioProblem>& problems, const Grid&
       const Cell c = is_start ? p.start : p.goal;
       const std::string where = std::string(is_start ? "start" : "goal") + " (" +
                                 std::to_string(c.x) + "," + std::to_string(c.y) + ")";
-      if (!grid.in_bounds(c))
-        throw InputError(scen_name, p.line,
-                         where + " is outside the " + std::to_string(grid.width()) + "x" +
-                             std::to_string(grid.height()) + " map");
-      if (grid.blocked(c)) throw InputError(scen_name, p.line, where + " is a blocked cell");
+      const std::string problem = query::end_problem(grid, c);
+      if (!problem.empty()) throw InputError(scen_name, p.line, where + " " + problem);
     }
   }
 }

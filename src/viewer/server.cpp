@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,7 @@
 #include "taut/io/json.hpp"
 #include "taut/io/svg.hpp"
 #include "taut/io/trajectory_json.hpp"
+#include "taut/query.hpp"
 #include "taut/search.hpp"
 #include "taut/trajectory.hpp"
 #include "taut_web_assets.hpp"  // generated from web/ by cmake/embed.cmake
@@ -95,41 +97,24 @@ double parse_number(std::string_view text, const std::string& what) {
   return v;
 }
 
-// Comma-separated whole numbers, exactly `count` of them, each in [0, Grid::kMaxSide].
-std::vector<int> parse_tuple(std::string_view text, size_t count, const std::string& what,
-                             const std::string& shape) {
-  std::vector<int> out;
-  size_t begin = 0;
-  while (true) {
-    const size_t comma = text.find(',', begin);
-    const std::string_view part = text.substr(
-        begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin);
-    long long v = 0;
-    const auto r = std::from_chars(part.data(), part.data() + part.size(), v);
-    if (part.empty() || r.ec != std::errc() || r.ptr != part.data() + part.size() || v < 0 ||
-        v > Grid::kMaxSide || out.size() == count)
-      throw BadRequest(what + ": expected " + shape + " with whole numbers 0.." +
-                       std::to_string(Grid::kMaxSide) + ", found '" + std::string(text) + "'");
-    out.push_back(int(v));
-    if (comma == std::string_view::npos) break;
-    begin = comma + 1;
-  }
-  if (out.size() != count)
-    throw BadRequest(what + ": expected " + shape + ", found '" + std::string(text) + "'");
-  return out;
-}
-
 std::string cell_text(Cell c) {
   return std::to_string(c.x) + "," + std::to_string(c.y);
 }
 
+// A check of the query contract (taut/query.hpp), its message kept for the 400.
+template <class F>
+auto contract(F&& check) -> decltype(check()) {
+  try {
+    return check();
+  } catch (const std::invalid_argument& e) {
+    throw BadRequest(e.what());
+  }
+}
+
 Cell parse_end(std::string_view text, const std::string& what, const Grid& grid) {
-  const std::vector<int> v = parse_tuple(text, 2, what, "X,Y (column,row)");
-  const Cell c{v[0], v[1]};
-  if (!grid.in_bounds(c))
-    throw BadRequest(what + " " + cell_text(c) + " is outside the " + std::to_string(grid.width()) +
-                     "x" + std::to_string(grid.height()) + " map");
-  if (grid.blocked(c)) throw BadRequest(what + " " + cell_text(c) + " is a blocked cell");
+  const Cell c = contract([&] { return query::parse_cell(text, what); });
+  const std::string problem = query::end_problem(grid, c);
+  if (!problem.empty()) throw BadRequest(what + " " + cell_text(c) + " " + problem);
   return c;
 }
 
@@ -173,38 +158,33 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
   r.goal = parse_end(*goal, "goal", grid);
 
   QueryOptions& q = r.options;
-  q.k = 10;
-  if (const auto* k = get("k")) q.k = int(parse_integer(*k, 1, lim.max_k, "k"));
-  if (const auto* s = get("search")) {
-    if (*s == "best") {
-      q.search = SearchKind::best;
-    } else if (*s == "paper") {
-      q.search = SearchKind::paper;
-    } else {
-      throw BadRequest("search must be best or paper, found '" + std::string(*s) + "'");
-    }
+  q.k = query::kDefaultK;
+  if (const auto* k = get("k")) {
+    const long long v = parse_integer(*k, LLONG_MIN, LLONG_MAX, "k");
+    q.k = contract([&] { return query::check_k(v, "k"); });
+    if (q.k > lim.max_k)
+      throw BadRequest("k must be at most " + std::to_string(lim.max_k) +
+                       " (the server's --max-k), found " + std::to_string(v));
   }
+  if (const auto* s = get("search")) q.search = contract([&] { return query::parse_search(*s, "search"); });
   if (const auto* t = get("max_turn")) {
-    q.constraints.max_turn_deg = parse_number(*t, "max_turn");
-    if (q.constraints.max_turn_deg < 0 || q.constraints.max_turn_deg > 180)
-      throw BadRequest("max_turn must be in 0..180 degrees (0: off)");
+    const double v = parse_number(*t, "max_turn");
+    q.constraints.max_turn_deg = contract([&] { return query::check_max_turn(v, "max_turn"); });
   }
   if (const auto* m = get("max_length_ratio")) {
-    q.constraints.max_length_ratio = parse_number(*m, "max_length_ratio");
-    if (q.constraints.max_length_ratio != 0 && q.constraints.max_length_ratio < 1)
-      throw BadRequest("max_length_ratio must be 0 (off) or at least 1");
+    const double v = parse_number(*m, "max_length_ratio");
+    q.constraints.max_length_ratio =
+        contract([&] { return query::check_max_length_ratio(v, "max_length_ratio"); });
   }
-  if (const auto* m = get("min_obstacle"))
-    q.min_obstacle_cells = size_t(parse_integer(*m, 0, int64_t{1} << 40, "min_obstacle"));
+  if (const auto* m = get("min_obstacle")) {
+    const double v = parse_number(*m, "min_obstacle");
+    q.min_obstacle_cells = contract([&] { return query::min_obstacle_cells(v, 1, "min_obstacle"); });
+  }
   if (avoid.size() > lim.max_avoid)
     throw BadRequest("at most " + std::to_string(lim.max_avoid) + " avoid rectangles, found " +
                      std::to_string(avoid.size()));
-  for (const std::string_view a : avoid) {
-    const std::vector<int> v = parse_tuple(a, 4, "avoid", "X0,Y0,X1,Y1");
-    if (v[0] > v[2] || v[1] > v[3])
-      throw BadRequest("avoid " + std::string(a) + ": needs X0 <= X1 and Y0 <= Y1");
-    q.constraints.avoid.push_back({v[0], v[1], v[2], v[3]});
-  }
+  for (const std::string_view a : avoid)
+    q.constraints.avoid.push_back(contract([&] { return query::parse_rect(a, "avoid"); }));
   q.budget.time_limit_ms = lim.max_time_limit_ms;
   if (const auto* t = get("time_limit")) {
     q.budget.time_limit_ms = parse_number(*t, "time_limit");
