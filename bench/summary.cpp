@@ -12,8 +12,11 @@
 
 #include "bench_lib.hpp"
 #include "taut/errors.hpp"
+#include "taut/io/svg.hpp"
 
 namespace taut::bench {
+
+using io::xml_escape;
 
 namespace {
 
@@ -199,21 +202,6 @@ std::string marker(size_t i, double x, double y, const char* col) {
                     y, col);
   }
   return buf;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '&')
-      o += "&amp;";
-    else if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else
-      o += c;
-  }
-  return o;
 }
 
 struct Series {

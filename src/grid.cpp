@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fnv1a.hpp"
+
 namespace taut {
 
 BitPlane::BitPlane(int width, int height, bool fill)
@@ -33,34 +35,32 @@ inline uint64_t mask_to(int hi) {
 }
 }  // namespace
 
-int BitPlane::find_set_in_row(int y, int x0, int x1) const {
+namespace {
+
+// The first column in x0..x1 of a padded row whose bit is `value` (x1 + 1 when none): one scan
+// for both searches, a word at a time; `flip` complements each word read (0 or all ones).
+inline int find_in_row(const uint64_t* row, int x0, int x1, uint64_t flip) {
   if (x0 > x1) return x1 + 1;
-  const uint64_t* row = words_.data() + static_cast<size_t>(y + 1) * stride_;
   const int b0 = x0 + 1, b1 = x1 + 1;
   int wi = b0 >> 6;
   const int wlast = b1 >> 6;
-  uint64_t w = row[wi] & mask_from(b0 & 63);
+  uint64_t w = (row[wi] ^ flip) & mask_from(b0 & 63);
   while (true) {
     if (wi == wlast) w &= mask_to(b1 & 63);
     if (w) return wi * 64 + std::countr_zero(w) - 1;
     if (wi == wlast) return x1 + 1;
-    w = row[++wi];
+    w = row[++wi] ^ flip;
   }
 }
 
+}  // namespace
+
+int BitPlane::find_set_in_row(int y, int x0, int x1) const {
+  return find_in_row(words_.data() + static_cast<size_t>(y + 1) * stride_, x0, x1, 0);
+}
+
 int BitPlane::find_clear_in_row(int y, int x0, int x1) const {
-  if (x0 > x1) return x1 + 1;
-  const uint64_t* row = words_.data() + static_cast<size_t>(y + 1) * stride_;
-  const int b0 = x0 + 1, b1 = x1 + 1;
-  int wi = b0 >> 6;
-  const int wlast = b1 >> 6;
-  uint64_t w = ~row[wi] & mask_from(b0 & 63);
-  while (true) {
-    if (wi == wlast) w &= mask_to(b1 & 63);
-    if (w) return wi * 64 + std::countr_zero(w) - 1;
-    if (wi == wlast) return x1 + 1;
-    w = ~row[++wi];
-  }
+  return find_in_row(words_.data() + static_cast<size_t>(y + 1) * stride_, x0, x1, ~uint64_t{0});
 }
 
 bool BitPlane::any_in_row(int y, int x0, int x1) const {
@@ -163,11 +163,8 @@ int64_t Grid::blocked_count() const {
 }
 
 uint64_t Grid::hash() const {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](uint64_t byte) {
-    h ^= byte;
-    h *= 1099511628211ull;
-  };
+  uint64_t h = detail::kFnv1aOffset;
+  auto mix = [&h](uint64_t byte) { h = detail::fnv1a_step(h, byte); };
   for (int s = 0; s < 32; s += 8) mix((static_cast<uint32_t>(width_) >> s) & 0xff);
   for (int s = 0; s < 32; s += 8) mix((static_cast<uint32_t>(height_) >> s) & 0xff);
   // Each row as bytes of 8 cells, cell x at bit x % 8 of byte x / 8, read a word at a time.

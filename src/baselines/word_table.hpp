@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "fnv1a.hpp"
 #include "taut/geometry.hpp"
 #include "taut/homotopy.hpp"
 
@@ -20,8 +21,8 @@ using Word = HomotopyWords::Word;
 
 struct WordHash {
   size_t operator()(const Word& w) const {
-    uint64_t h = 1469598103934665603ull;
-    for (int32_t v : w) h = (h ^ uint32_t(v)) * 1099511628211ull;
+    uint64_t h = taut::detail::kFnv1aOffset;  // FNV-1a over the letters, a 32-bit letter at a time
+    for (int32_t v : w) h = taut::detail::fnv1a_step(h, uint32_t(v));
     return size_t(h ^ (h >> 29));
   }
 };

@@ -22,7 +22,18 @@ void append(std::string& out, std::initializer_list<std::string_view> pieces) {
   for (const std::string_view p : pieces) out += p;
 }
 
-std::string xml_escape(const std::string& s) {
+std::string points_attr(const Path& p) {
+  std::string out;
+  for (const Point& q : p.points) {
+    if (!out.empty()) out += ' ';
+    out += num(double(q.x) / 2) + "," + num(double(q.y) / 2);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string xml_escape(std::string_view s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
@@ -44,17 +55,6 @@ std::string xml_escape(const std::string& s) {
   }
   return out;
 }
-
-std::string points_attr(const Path& p) {
-  std::string out;
-  for (const Point& q : p.points) {
-    if (!out.empty()) out += ' ';
-    out += num(double(q.x) / 2) + "," + num(double(q.y) / 2);
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string path_colour(size_t rank) {
   if (rank == 0) return "#d62728";

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "taut/grid.hpp"
@@ -35,6 +36,10 @@ struct SvgOptions {
   /// The cells to draw (a crop, see svg_crop_box); empty: the whole map.
   CellBox crop;
 };
+
+/// @brief Text made safe for XML content and attribute values (& < > " escaped); every SVG
+/// this project writes escapes its text with it.
+std::string xml_escape(std::string_view text);
 
 /// @brief The colour of the path of a rank (CSS colour): rank 0 a strong red, the others spread
 /// around the colour wheel so that neighbours in rank differ.
