@@ -1,6 +1,7 @@
 // test_limits.cpp: the budgets of a query hold. The cap on partial paths bounds what the search
-// stores (and so its memory), and a time limit stops it within a few milliseconds. Timing is
-// asserted with generous bounds only (a loaded machine, sanitizers), never how much was found.
+// stores (and so its memory), and a time limit stops it within a bounded number of steps once
+// it has passed. Never asserted: how much was found, or how fast the machine is (one bound in
+// milliseconds remains, for the heuristic, which has no counter to assert on).
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -85,23 +86,35 @@ TEST(Limits, ResidentMemoryFollowsTheCap) {
   RecordProperty("rss_growth_kb", int(grown_kb));
 }
 
-// A query stops within a few milliseconds of its time limit. 50 ms on a K that takes far longer;
-// the bound is generous (100 ms over, 1 s under sanitizers) so that a loaded machine passes.
+// A query stops within a bounded amount of work once its time limit has passed, counted in
+// calls of its iteration constraint, not in milliseconds: the first call waits until the limit
+// has certainly passed (the query's clock started before it), and from then on the search reads
+// the clock at most 32 polls later (one poll a partial path taken; each expansion calls the
+// constraint at most once per successor and for the goal). The start's first segments are all
+// made before the first poll. Deterministic on any machine, loaded or sanitized.
 TEST(Limits, TimeLimitHolds) {
+  using Clock = std::chrono::steady_clock;
   const TangentGraph& g = berlin();
   for (SearchKind kind : {SearchKind::best, SearchKind::paper}) {
     QueryOptions o;
     o.k = 100'000'000;
     o.search = kind;
-    o.budget.time_limit_ms = 50;
+    o.budget.time_limit_ms = 1;
     o.budget.max_partial_paths = size_t(1) << 31;
-    const auto t0 = std::chrono::steady_clock::now();
+    size_t calls = 0;
+    o.constraints.partial = [&](const std::vector<Point>&, double) {
+      if (calls++ == 0) {
+        const auto first = Clock::now();
+        while (Clock::now() - first <= std::chrono::milliseconds(2)) {
+        }
+      }
+      return true;
+    };
     const QueryResult r = find_paths(g, kStart, kGoal, o);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.status, Status::time_limit) << to_string(kind);
-    EXPECT_LE(ms, o.budget.time_limit_ms + (kSanitized ? 1000 : 100)) << to_string(kind);
-    RecordProperty(std::string("overshoot_ms_") + std::string(to_string(kind)), int(ms - 50));
+    const size_t bound = r.stats.start_neighbours + 33 * (max_out_degree(g) + 2);
+    EXPECT_LE(calls, bound) << to_string(kind) << ": " << r.stats.expansions << " expansions";
+    RecordProperty(std::string("calls_after_limit_") + std::string(to_string(kind)), int(calls));
   }
 }
 

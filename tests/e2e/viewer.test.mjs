@@ -209,7 +209,8 @@ async function main() {
     if (args.screenshot) {
       await page.mouse.move(5, 5);
       await page.evaluate(() => document.activeElement && document.activeElement.blur());
-      await page.waitForTimeout(100);
+      // Two animation frames: the repaint after the blur and the mouse move is on screen.
+      await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
       await page.screenshot({ path: args.screenshot });
       console.log(`wrote ${args.screenshot}`);
     }
