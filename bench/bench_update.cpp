@@ -66,7 +66,7 @@ void BM_Update(benchmark::State& state, std::string name, int side, bool undo, b
   taut::UpdateStats stats, total;
   taut::TangentGraph spare;  // with `reuse`: the previous result, as a replanning loop has one
   // One untimed round over the places first: the allocator's first fresh pages (page faults,
-  // tens of ms on this VM) are not an update's cost in a running loop.
+  // tens of ms on a small VM) are not an update's cost in a running loop.
   for (size_t p = 0; p < places.size(); ++p) {
     taut::TangentGraph* s = reuse ? &spare : nullptr;
     taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], nullptr, s)
