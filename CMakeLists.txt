@@ -114,7 +114,8 @@ target_link_libraries(taut PRIVATE yaml-cpp spng::spng)
 # Neither installed nor part of the public headers: their headers are next to their sources and
 # included as "baselines/NAME.hpp".
 if(TAUT_BUILD_TESTS OR TAUT_BUILD_BENCH)
-  add_library(taut_baselines STATIC src/baselines/hastar.cpp src/baselines/rhcf.cpp)
+  add_library(taut_baselines STATIC src/baselines/hastar.cpp src/baselines/rhcf.cpp
+              src/baselines/voronoi.cpp)
   target_include_directories(taut_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(taut_baselines PUBLIC taut)
 endif()

@@ -39,9 +39,8 @@ class HomotopyAStar {
   /// Number of obstacles a path can wind around (components not touching the border).
   size_t obstacle_count() const;
 
-  struct Impl;
-
  private:
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

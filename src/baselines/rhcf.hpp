@@ -41,9 +41,8 @@ class Rhcf {
   size_t node_count() const;
   size_t edge_count() const;
 
-  struct Impl;
-
  private:
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
