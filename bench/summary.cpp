@@ -348,55 +348,65 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path, 0, "cannot write the file");
 }
 
-}  // namespace
-
-std::vector<Cellwise> aggregate(const std::string& runs_tsv, const std::string& map) {
-  return aggregate_runs(load_runs(runs_tsv), map);
-}
-
-std::vector<std::string> summarize(const std::string& dir) {
-  namespace fs = std::filesystem;
-  const std::string runs_path = (fs::path(dir) / "runs.tsv").string();
+// What every part of the summary reads: the runs and what they span.
+struct Summary {
+  std::string dir;
   Table runs_table;
-  const std::vector<Run> runs = load_runs(runs_path, &runs_table);
-  const std::vector<std::string> methods = ordered_methods(runs);
-  std::vector<std::string> maps;
-  std::set<int> kset;
+  std::vector<Run> runs;
+  std::vector<std::string> methods, maps;
+  std::vector<int> ks;
   std::map<std::string, std::set<int>> queries_per_map;
-  for (const Run& r : runs) {
-    if (std::find(maps.begin(), maps.end(), r.map) == maps.end()) maps.push_back(r.map);
-    kset.insert(r.k);
-    queries_per_map[r.map].insert(r.query);
-  }
-  const std::vector<int> ks(kset.begin(), kset.end());
   double time_limit_ms = NAN;
-  for (const std::string& c : runs_table.comments)
-    if (c.rfind("time_limit_ms:", 0) == 0) time_limit_ms = std::atof(c.c_str() + 14);
+  std::vector<Cellwise> all;  // aggregated over every map
 
-  const std::vector<Cellwise> all = aggregate_runs(runs, "");
-  const auto find = [](const std::vector<Cellwise>& v, const std::string& m, int k) {
+  const Cellwise* find(const std::vector<Cellwise>& v, const std::string& m, int k) const {
     for (const Cellwise& c : v)
       if (c.method == m && c.k == k) return &c;
-    return static_cast<const Cellwise*>(nullptr);
-  };
+    return nullptr;
+  }
+};
 
-  std::ostringstream md;
+Summary load_summary(const std::string& dir) {
+  namespace fs = std::filesystem;
+  Summary s;
+  s.dir = dir;
+  s.runs = load_runs((fs::path(dir) / "runs.tsv").string(), &s.runs_table);
+  s.methods = ordered_methods(s.runs);
+  std::set<int> kset;
+  for (const Run& r : s.runs) {
+    if (std::find(s.maps.begin(), s.maps.end(), r.map) == s.maps.end()) s.maps.push_back(r.map);
+    kset.insert(r.k);
+    s.queries_per_map[r.map].insert(r.query);
+  }
+  s.ks.assign(kset.begin(), kset.end());
+  for (const std::string& c : s.runs_table.comments)
+    if (c.rfind("time_limit_ms:", 0) == 0) s.time_limit_ms = std::atof(c.c_str() + 14);
+  s.all = aggregate_runs(s.runs, "");
+  return s;
+}
+
+// The title, what the runs span, and the machine and settings they recorded.
+void write_header(std::ostringstream& md, const Summary& s) {
   md << "# taut benchmark summary\n\n";
   size_t query_count = 0;
-  for (const auto& [m, q] : queries_per_map) query_count += q.size();
-  md << "Made by `taut-bench summarize` from `runs.tsv`: " << runs.size() << " runs, "
-     << maps.size() << " map" << (maps.size() == 1 ? "" : "s") << ", " << query_count
+  for (const auto& [m, q] : s.queries_per_map) query_count += q.size();
+  md << "Made by `taut-bench summarize` from `runs.tsv`: " << s.runs.size() << " runs, "
+     << s.maps.size() << " map" << (s.maps.size() == 1 ? "" : "s") << ", " << query_count
      << " start/goal pairs, methods ";
-  for (size_t i = 0; i < methods.size(); ++i) md << (i ? ", " : "") << "`" << methods[i] << "`";
+  for (size_t i = 0; i < s.methods.size(); ++i)
+    md << (i ? ", " : "") << "`" << s.methods[i] << "`";
   md << ", K in {";
-  for (size_t i = 0; i < ks.size(); ++i) md << (i ? ", " : "") << ks[i];
+  for (size_t i = 0; i < s.ks.size(); ++i) md << (i ? ", " : "") << s.ks[i];
   md << "}. Means are over every map and pair; a run stopped by the time limit counts with its "
         "time (about the limit), so those means are lower bounds.\n\n";
   md << "## Machine and settings\n\n```\n";
-  for (const std::string& c : runs_table.comments) md << c << '\n';
+  for (const std::string& c : s.runs_table.comments) md << c << '\n';
   md << "```\n\n";
+}
 
-  // Table I.
+// Table I, from DIR/graphs.tsv when there is one: the maps and their graphs.
+void write_table_one(std::ostringstream& md, const std::string& dir) {
+  namespace fs = std::filesystem;
   const std::string graphs_path = (fs::path(dir) / "graphs.tsv").string();
   if (fs::exists(graphs_path)) {
     const Table g = read_tsv(graphs_path);
@@ -437,29 +447,36 @@ std::vector<std::string> summarize(const std::string& dir) {
           "preprocessing; `-` = not built (method not run).\n\n";
   }
 
-  // One K-by-method table of `cells`, after `before` (its heading and figure).
-  const auto grid = [&](const std::string& before, const std::vector<Cellwise>& cells,
-                        const std::function<std::string(const Cellwise&)>& cell) {
-    md << before << "| K |";
-    for (const std::string& m : methods) md << ' ' << m << " |";
-    md << "\n|--:|";
-    for (size_t i = 0; i < methods.size(); ++i) md << "--:|";
-    md << '\n';
-    for (int k : ks) {
-      md << "| " << k << " |";
-      for (const std::string& m : methods) {
-        const Cellwise* c = find(cells, m, k);
-        md << ' ' << (c ? cell(*c) : "-") << " |";
-      }
-      md << '\n';
+}
+
+// One K-by-method table of `cells`, after `before` (its heading and figure).
+void write_grid(std::ostringstream& md, const Summary& s, const std::string& before,
+                const std::vector<Cellwise>& cells,
+                const std::function<std::string(const Cellwise&)>& cell) {
+  md << before << "| K |";
+  for (const std::string& m : s.methods) md << ' ' << m << " |";
+  md << "\n|--:|";
+  for (size_t i = 0; i < s.methods.size(); ++i) md << "--:|";
+  md << '\n';
+  for (int k : s.ks) {
+    md << "| " << k << " |";
+    for (const std::string& m : s.methods) {
+      const Cellwise* c = s.find(cells, m, k);
+      md << ' ' << (c ? cell(*c) : "-") << " |";
     }
     md << '\n';
-  };
+  }
+  md << '\n';
+}
+
+// The tables over all maps (time, success, time per path, paths, lengths against `best`), then
+// one per map.
+void write_result_tables(std::ostringstream& md, const Summary& s) {
   const auto table = [&](const std::string& title, const std::string& note,
                          const std::string& figure,
                          std::function<std::string(const Cellwise&)> cell) {
     const std::string image = figure.empty() ? "" : "![" + title + "](" + figure + ")\n\n";
-    grid("## " + title + "\n\n" + image, all, cell);
+    write_grid(md, s, "## " + title + "\n\n" + image, s.all, cell);
     if (!note.empty()) md << note << "\n\n";
   };
   table("Mean time to find K paths (ms)",
@@ -473,7 +490,7 @@ std::vector<std::string> summarize(const std::string& dir) {
         "time_per_path_vs_k.svg", [](const Cellwise& c) { return fmt_ms(c.mean_ms_per_path); });
   table("Mean number of paths found", "", "",
         [](const Cellwise& c) { return fmt(c.mean_paths, 1); });
-  if (std::find(methods.begin(), methods.end(), "best") != methods.end()) {
+  if (std::find(s.methods.begin(), s.methods.end(), "best") != s.methods.end()) {
     table("Shortest path found, relative to the optimal any-angle path",
           "The method's shortest path divided by `best`'s first path (the optimal any-angle "
           "path), averaged over the pairs where both found one.",
@@ -484,31 +501,35 @@ std::vector<std::string> summarize(const std::string& dir) {
           "", [](const Cellwise& c) { return fmt(c.mean_length_ratio, 3); });
   }
 
-  if (maps.size() > 1) {
+  if (s.maps.size() > 1) {
     md << "## Per map: mean time in ms (success rate in %)\n\n";
-    for (const std::string& map : maps) {
-      grid("### " + map + "\n\n", aggregate_runs(runs, map), [](const Cellwise& c) {
+    for (const std::string& map : s.maps) {
+      write_grid(md, s, "### " + map + "\n\n", aggregate_runs(s.runs, map), [](const Cellwise& c) {
         return fmt_ms(c.mean_time_ms) + " (" + fmt(100 * c.success_rate, 0) + ")";
       });
     }
   }
 
-  // Figures.
+}
+
+// The figures (time, success and time per path against K); the paths written.
+std::vector<std::string> write_figures(const Summary& s) {
+  namespace fs = std::filesystem;
   const auto series_of = [&](std::function<double(const Cellwise&)> value) {
     std::vector<Series> out;
-    for (const std::string& m : methods) {
-      Series s{m, {}};
-      for (int k : ks)
-        if (const Cellwise* c = find(all, m, k)) s.points.push_back({double(k), value(*c)});
-      out.push_back(std::move(s));
+    for (const std::string& m : s.methods) {
+      Series line{m, {}};
+      for (int k : s.ks)
+        if (const Cellwise* c = s.find(s.all, m, k)) line.points.push_back({double(k), value(*c)});
+      out.push_back(std::move(line));
     }
     return out;
   };
   std::vector<std::string> written;
   const auto figure = [&](const std::string& name, const ChartSpec& spec,
                           std::function<double(const Cellwise&)> value) {
-    const std::string path = (fs::path(dir) / name).string();
-    write_file(path, line_chart(spec, series_of(value), ks));
+    const std::string path = (fs::path(s.dir) / name).string();
+    write_file(path, line_chart(spec, series_of(value), s.ks));
     written.push_back(path);
   };
   ChartSpec t{"Mean time to find K paths",
@@ -518,7 +539,7 @@ std::vector<std::string> summarize(const std::string& dir) {
               0,
               0,
               ms_tick,
-              time_limit_ms,
+              s.time_limit_ms,
               "time limit"};
   figure("time_vs_k.svg", t, [](const Cellwise& c) { return c.mean_time_ms; });
   ChartSpec sr{"Success rate: K paths within the time limit",
@@ -542,6 +563,23 @@ std::vector<std::string> summarize(const std::string& dir) {
                ""};
   figure("time_per_path_vs_k.svg", pp, [](const Cellwise& c) { return c.mean_ms_per_path; });
 
+  return written;
+}
+
+}  // namespace
+
+std::vector<Cellwise> aggregate(const std::string& runs_tsv, const std::string& map) {
+  return aggregate_runs(load_runs(runs_tsv), map);
+}
+
+std::vector<std::string> summarize(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const Summary s = load_summary(dir);
+  std::ostringstream md;
+  write_header(md, s);
+  write_table_one(md, dir);
+  write_result_tables(md, s);
+  std::vector<std::string> written = write_figures(s);
   const std::string md_path = (fs::path(dir) / "summary.md").string();
   write_file(md_path, md.str());
   written.insert(written.begin(), md_path);
