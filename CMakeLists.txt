@@ -145,7 +145,8 @@ add_custom_command(OUTPUT ${TAUT_WEB_HEADER}
 find_package(ZLIB REQUIRED)
 # Not installed: its headers are private, next to its sources in src/viewer/ (namespace
 # taut::viewer), included as "viewer/NAME.hpp" by the program, its tests and its fuzz target.
-add_library(taut_viewer STATIC src/viewer/server.cpp src/viewer/server_http.cpp ${TAUT_WEB_HEADER})
+add_library(taut_viewer STATIC src/viewer/server.cpp src/viewer/request.cpp src/viewer/responses.cpp
+            src/viewer/transport.cpp src/viewer/server_http.cpp ${TAUT_WEB_HEADER})
 target_include_directories(taut_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taut_viewer PUBLIC taut PRIVATE ZLIB::ZLIB)
