@@ -16,6 +16,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "taut/errors.hpp"
@@ -124,11 +125,7 @@ void write_output(const std::string& path, const std::string& text) {
 // A check of the query contract (taut/query.hpp), its message kept as a usage error.
 template <class F>
 auto usage_check(F&& check) -> decltype(check()) {
-  try {
-    return check();
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  return query::as<UsageError>(std::forward<F>(check));
 }
 
 // "X,Y" with whole numbers, as in .scen files (X = column, Y = row).

@@ -161,3 +161,16 @@ TEST(Query, ValidateMakesTheLibrarysChecks) {
   o.constraints.avoid = {{3, 3, 2, 4}};
   EXPECT_NE(message_of([&] { query::validate(g, {0, 0}, {6, 4}, o); }), "");
 }
+
+TEST(Query, AsKeepsTheMessageInTheFrontEndsError) {
+  struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  EXPECT_EQ(query::as<UsageError>([] { return query::check_k(3, "-k"); }), 3);
+  try {
+    query::as<UsageError>([] { return query::check_k(0, "-k"); });
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "-k must be at least 1, found 0");
+  }
+}

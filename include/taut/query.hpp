@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -18,6 +19,17 @@
 #include "taut/search.hpp"
 
 namespace taut::query {
+
+/// Runs `check` (any of the checks below) and rethrows its std::invalid_argument as the front
+/// end's own error, `Error(message)`, the message kept: `query::as<UsageError>([&] { ... })`.
+template <class Error, class F>
+auto as(F&& check) -> decltype(check()) {
+  try {
+    return check();
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+}
 
 /// Paths wanted when the caller does not say (QueryOptions::k).
 inline constexpr int kDefaultK = 10;

@@ -10,6 +10,7 @@
 #include <climits>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "taut/query.hpp"
 
@@ -45,11 +46,7 @@ namespace {
 // A check of the query contract (taut/query.hpp), its message kept for the 400.
 template <class F>
 auto contract(F&& check) -> decltype(check()) {
-  try {
-    return check();
-  } catch (const std::invalid_argument& e) {
-    throw BadRequest(e.what());
-  }
+  return query::as<BadRequest>(std::forward<F>(check));
 }
 
 Cell parse_end(std::string_view text, const std::string& what, const Grid& grid) {
