@@ -9,6 +9,9 @@ namespace taut::detail {
 
 inline constexpr uint64_t kFnv1aOffset = 0xcbf29ce484222325ull;  // 14695981039346656037
 inline constexpr uint64_t kFnv1aPrime = 0x100000001b3ull;        // 1099511628211
+/// The offset basis Grid::hash (and the baselines' word hash) start from: the published one
+/// with its last decimal digit lost. Graph files store the grid's hash, so it stays.
+inline constexpr uint64_t kGridHashOffset = 1469598103934665603ull;
 
 /// One step: the hash so far xor the next value (a byte, or a wider unit where the caller says
 /// so), times the prime.

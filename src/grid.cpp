@@ -163,7 +163,7 @@ int64_t Grid::blocked_count() const {
 }
 
 uint64_t Grid::hash() const {
-  uint64_t h = detail::kFnv1aOffset;
+  uint64_t h = detail::kGridHashOffset;
   auto mix = [&h](uint64_t byte) { h = detail::fnv1a_step(h, byte); };
   for (int s = 0; s < 32; s += 8) mix((static_cast<uint32_t>(width_) >> s) & 0xff);
   for (int s = 0; s < 32; s += 8) mix((static_cast<uint32_t>(height_) >> s) & 0xff);

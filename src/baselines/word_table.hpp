@@ -21,7 +21,8 @@ using Word = HomotopyWords::Word;
 
 struct WordHash {
   size_t operator()(const Word& w) const {
-    uint64_t h = taut::detail::kFnv1aOffset;  // FNV-1a over the letters, a 32-bit letter at a time
+    // FNV-1a over the letters, a 32-bit letter at a time.
+    uint64_t h = taut::detail::kGridHashOffset;
     for (int32_t v : w) h = taut::detail::fnv1a_step(h, uint32_t(v));
     return size_t(h ^ (h >> 29));
   }
