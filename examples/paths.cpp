@@ -28,10 +28,10 @@ int main(int argc, char** argv) {
                 std::string(taut::to_string(result.status)).c_str());
     for (const taut::Path& p : result.paths) {
       std::printf("length %.3f:", p.length);
-      for (const taut::Point& q : p.points) {
-        std::printf(" (%g, %g)", q.x / 2.0, q.y / 2.0);  // doubled coordinates -> map units
+      for (const taut::MapPoint& q : p.map_points()) {
+        std::printf(" (%g, %g)", q.x, q.y);
         if (map.frame) {
-          const taut::WorldPoint w = map.frame->to_world(q.x / 2.0, q.y / 2.0);
+          const taut::WorldPoint w = map.frame->to_world(q.x, q.y);
           std::printf("=[%.3f, %.3f m]", w.x, w.y);
         }
       }

@@ -78,6 +78,17 @@ io::AnswerInfo sample_answer() {
   return a;
 }
 
+// A path's points in map units: halves of the doubled coordinates, exactly.
+TEST(PathPoints, MapUnitsAreHalfTheDoubledCoordinates) {
+  const Path p{{{1, 3}, {4, 6}, {9, 3}}, 0, 0};
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p.point(0), (MapPoint{0.5, 1.5}));  // the centre of cell (0, 1)
+  EXPECT_EQ(p.point(1), (MapPoint{2.0, 3.0}));  // a corner
+  const std::vector<MapPoint> all = p.map_points();
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[2], (MapPoint{4.5, 1.5}));
+}
+
 TEST(AnswerJson, ExactText) {
   io::AnswerInfo a = sample_answer();
   const std::string want =
