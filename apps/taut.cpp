@@ -588,7 +588,8 @@ std::vector<AvoidRect> avoid_cells(const std::vector<std::string>& avoid, bool w
 // --min-obstacle in cells: an area in m^2 on a map with a world frame, else cells.
 size_t min_obstacle_cells(const PathsCommand& c, const io::LoadedMap& map) {
   const double cell_area = map.frame ? map.frame->resolution * map.frame->resolution : 1.0;
-  return usage_check([&] { return query::min_obstacle_cells(c.min_obstacle, cell_area, "--min-obstacle"); });
+  return usage_check(
+      [&] { return query::min_obstacle_cells(c.min_obstacle, cell_area, "--min-obstacle"); });
 }
 
 // The options as the query contract takes them (taut/query.hpp); validate_paths_usage has
@@ -726,9 +727,11 @@ int run_batch(const PathsCommand& c, const io::LoadedMap& map, const ObtainedGra
     total += ms;
     with_paths += !r.paths.empty();
     rows.row(std::to_string(i) + "\t" + cell_text(p.start) + "\t" + cell_text(p.goal) + "\t" +
-             (query::all_classes(c.cmd->count("-k") != 0, c.max_length_ratio) ? std::string("all") : std::to_string(c.k)) + "\t" +
-             std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) + "\t" +
-             (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
+             (query::all_classes(c.cmd->count("-k") != 0, c.max_length_ratio)
+                  ? std::string("all")
+                  : std::to_string(c.k)) +
+             "\t" + std::to_string(r.paths.size()) + "\t" + std::string(to_string(r.status)) +
+             "\t" + (r.paths.empty() ? "-" : format("%.6f", r.paths.front().length)) + "\t" +
              (r.paths.empty() ? "-" : format("%.6f", r.paths.back().length)) + "\t" +
              format("%.3f", r.stats.connect_ms) + "\t" + format("%.3f", r.stats.search_ms) + "\t" +
              format("%.3f", ms) + "\t" + std::to_string(r.stats.expansions) + "\n");
@@ -794,8 +797,8 @@ int run_paths(const PathsCommand& c) {
   std::vector<Trajectory> smooth;
   const TrajectoryOptions to = trajectory_options(c, &map);
   if (c.smooth)
-    smooth = TrajectoryPlanner(map.grid, q.min_obstacle_cells)
-                 .plan_all(r.paths, to, c.graph.threads);
+    smooth =
+        TrajectoryPlanner(map.grid, q.min_obstacle_cells).plan_all(r.paths, to, c.graph.threads);
 
   if (!c.json.empty()) {
     const HomotopyWords words(map.grid);
@@ -846,10 +849,11 @@ int run_paths(const PathsCommand& c) {
         text.pop_back();
         text.resize(std::max<size_t>(text.size(), map.frame ? 37 : 25), ' ');
         const Trajectory& t = smooth[i];
-        text += t.feasible() ? format("%.4f", t.length) +
-                                   (map.frame ? format(" (%.4f m)", t.length * map.frame->resolution)
-                                              : std::string())
-                             : std::string("infeasible: ") + to_string(t.issue);
+        text += t.feasible()
+                    ? format("%.4f", t.length) +
+                          (map.frame ? format(" (%.4f m)", t.length * map.frame->resolution)
+                                     : std::string())
+                    : std::string("infeasible: ") + to_string(t.issue);
         text += "\n";
       }
       std::cout << text;
@@ -985,8 +989,8 @@ int run_replay(const ReplayCommand& c) {
       const std::span<const Cell> none;
       UpdateStats stats;
       const auto t0 = Clock::now();
-      TangentGraph next = update_graph(graph, block ? s.cells : none, block ? none : s.cells,
-                                       &stats, &spare);
+      TangentGraph next =
+          update_graph(graph, block ? s.cells : none, block ? none : s.cells, &stats, &spare);
       const double update_ms = ms_since(t0);
       spare = std::move(graph);  // nothing runs on it any more: the next update's memory
       graph = std::move(next);

@@ -82,8 +82,7 @@ void BM_BerlinTrajectories(benchmark::State& state) {
   o.sample_spacing = 0.25;
   size_t infeasible = 0, samples = 0;
   for (auto _ : state) {
-    const std::vector<taut::Trajectory> ts =
-        planner.plan_all(r.paths, o, unsigned(state.range(0)));
+    const std::vector<taut::Trajectory> ts = planner.plan_all(r.paths, o, unsigned(state.range(0)));
     infeasible = 0;
     samples = 0;
     for (const taut::Trajectory& t : ts) {
@@ -96,9 +95,9 @@ void BM_BerlinTrajectories(benchmark::State& state) {
   state.counters["infeasible"] = double(infeasible);
   state.counters["samples"] = double(samples);
   // Seconds per trajectory (shown with an SI prefix: 44u is 44 microseconds).
-  state.counters["per_path"] = benchmark::Counter(
-      double(r.paths.size()),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_path"] =
+      benchmark::Counter(double(r.paths.size()), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_BerlinTrajectories)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -189,8 +188,8 @@ struct ProblemSet {
   // Per scenario file: the `shortest` problems of smallest optimal length, or (sampled > 0)
   // `sampled` problems at evenly spaced positions of the file.
   int shortest = 50, sampled = 0;
-  int pairs = 0;      // seeded pairs of neighbouring free cells (8-neighbours) per map
-  int min_width = 0;  // only maps at least this wide
+  int pairs = 0;          // seeded pairs of neighbouring free cells (8-neighbours) per map
+  int min_width = 0;      // only maps at least this wide
   bool by_width = false;  // percentiles per map width too
   int reps = 1;           // runs per query, the fastest counted
   double limit_ms = 1000;
@@ -243,12 +242,12 @@ int run_set(const ProblemSet& set) {
     }
   }
   const taut::bench::MachineInfo mi = taut::bench::machine_info();
-  std::printf("# %s, %u cores, %s, %s; %d %s problems per scenario file, %d neighbouring "
-              "pairs per map, time limit %.0f ms, the fastest of %d runs each\n",
-              mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(),
-              set.sampled > 0 ? set.sampled : set.shortest,
-              set.sampled > 0 ? "evenly sampled" : "shortest", set.pairs, limit_ms,
-              std::max(1, set.reps));
+  std::printf(
+      "# %s, %u cores, %s, %s; %d %s problems per scenario file, %d neighbouring "
+      "pairs per map, time limit %.0f ms, the fastest of %d runs each\n",
+      mi.cpu.c_str(), mi.cores, mi.compiler.c_str(), mi.build_type.c_str(),
+      set.sampled > 0 ? set.sampled : set.shortest, set.sampled > 0 ? "evenly sampled" : "shortest",
+      set.pairs, limit_ms, std::max(1, set.reps));
   struct Row {
     double ms;
     std::string map, origin;
@@ -308,8 +307,7 @@ int run_set(const ProblemSet& set) {
           ms = rep == 0 ? t : std::min(ms, t);
         }
         rows[k].push_back({ms, name, p.origin, p.start, p.goal, k, grid.width(), r.status,
-                           r.paths.size(),
-                           r.stats.simple_bounds, r.stats.simple_bound_steps,
+                           r.paths.size(), r.stats.simple_bounds, r.stats.simple_bound_steps,
                            r.stats.expansions});
       }
   }
@@ -324,7 +322,8 @@ int run_set(const ProblemSet& set) {
   for (auto& [k, rs] : rows) {
     // Every map, then each width on its own when there are several.
     std::vector<int> groups{0};
-    if (set.by_width && widths.size() > 1) groups.insert(groups.end(), widths.begin(), widths.end());
+    if (set.by_width && widths.size() > 1)
+      groups.insert(groups.end(), widths.begin(), widths.end());
     for (int w : groups) {
       std::vector<double> t;
       size_t reached = 0, exhausted = 0, other = 0, slow = 0;
@@ -339,8 +338,8 @@ int run_set(const ProblemSet& set) {
       if (t.empty()) continue;
       std::sort(t.begin(), t.end());
       std::printf("%d\t%s\t%zu\t%zu\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.3f\t%zu\n", k,
-                  w == 0 ? "all" : std::to_string(w).c_str(), t.size(), reached, exhausted,
-                  other, pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
+                  w == 0 ? "all" : std::to_string(w).c_str(), t.size(), reached, exhausted, other,
+                  pct(t, 0.5), pct(t, 0.9), pct(t, 0.99), t.back(), slow);
     }
   }
   // Every query, for a comparison of two runs query by query (bench/compare_robust.py).

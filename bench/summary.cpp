@@ -393,8 +393,7 @@ void write_header(std::ostringstream& md, const Summary& s) {
   md << "Made by `taut-bench summarize` from `runs.tsv`: " << s.runs.size() << " runs, "
      << s.maps.size() << " map" << (s.maps.size() == 1 ? "" : "s") << ", " << query_count
      << " start/goal pairs, methods ";
-  for (size_t i = 0; i < s.methods.size(); ++i)
-    md << (i ? ", " : "") << "`" << s.methods[i] << "`";
+  for (size_t i = 0; i < s.methods.size(); ++i) md << (i ? ", " : "") << "`" << s.methods[i] << "`";
   md << ", K in {";
   for (size_t i = 0; i < s.ks.size(); ++i) md << (i ? ", " : "") << s.ks[i];
   md << "}. Means are over every map and pair; a run stopped by the time limit counts with its "
@@ -446,7 +445,6 @@ void write_table_one(std::ostringstream& md, const std::string& dir) {
           "HA* tables are the crossing letters of every 8-grid step, the Voronoi graph is RHCF's "
           "preprocessing; `-` = not built (method not run).\n\n";
   }
-
 }
 
 // One K-by-method table of `cells`, after `before` (its heading and figure).
@@ -509,7 +507,6 @@ void write_result_tables(std::ostringstream& md, const Summary& s) {
       });
     }
   }
-
 }
 
 // The figures (time, success and time per path against K); the paths written.

@@ -16,8 +16,8 @@ const taut::viewer::ViewerServer& server() {
     limits.max_time_limit_ms = 20;
     limits.max_k = 50;
     limits.max_memory_mb = 2;
-    auto graph =
-        std::make_shared<const taut::TangentGraph>(taut::TangentGraph::build(taut::fuzz::fixed_grid(2)));
+    auto graph = std::make_shared<const taut::TangentGraph>(
+        taut::TangentGraph::build(taut::fuzz::fixed_grid(2)));
     return std::make_unique<taut::viewer::ViewerServer>(
         graph, taut::viewer::ServedMap{"fuzz.map", {}, 1}, limits);
   }();

@@ -24,7 +24,8 @@ struct V {
 
 double seg_point(V p, V a, V b) {
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-  const double u = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0;
+  const double u =
+      len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0;
   return std::hypot(p.x - a.x - u * dx, p.y - a.y - u * dy);
 }
 
@@ -35,7 +36,8 @@ double seg_square(V a, V b, int x, int y) {
     return std::hypot(std::max({x - p.x, 0.0, p.x - x - 1}), std::max({y - p.y, 0.0, p.y - y - 1}));
   };
   if (box(a) == 0 || box(b) == 0) return 0;
-  const V c[4] = {{double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0}, {double(x), y + 1.0}};
+  const V c[4] = {
+      {double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0}, {double(x), y + 1.0}};
   auto o = [](V p, V q, V r) { return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x); };
   for (int i = 0; i < 4; ++i) {
     const V d = c[i], e = c[(i + 1) % 4];
@@ -86,15 +88,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const TrajectorySample& u = t.samples[j];
       const TrajectorySample& v = t.samples[j + 1 < t.samples.size() ? j + 1 : j];
       const V pu{u.x, u.y}, pv{v.x, v.y};
-      fuzz::require(std::min({u.x, u.y, grid.width() - u.x, grid.height() - u.y}) >=
-                        o.clearance - 1e-9,
-                    "a sample keeps the clearance from the map's edge");
+      fuzz::require(
+          std::min({u.x, u.y, grid.width() - u.x, grid.height() - u.y}) >= o.clearance - 1e-9,
+          "a sample keeps the clearance from the map's edge");
       // A chord is at most its arc; rounding each coordinate to 2^-20 adds up to 2^-20 * sqrt(2).
       fuzz::require(std::hypot(v.x - u.x, v.y - u.y) <= o.sample_spacing + 2e-6,
                     "samples are at most the spacing apart");
-      fuzz::require(o.min_turn_radius == 0 ||
-                        std::abs(u.curvature) <= (1 + 1e-12) / o.min_turn_radius,
-                    "curvature at most 1 / RHO");
+      fuzz::require(
+          o.min_turn_radius == 0 || std::abs(u.curvature) <= (1 + 1e-12) / o.min_turn_radius,
+          "curvature at most 1 / RHO");
       for (int y = 0; y < grid.height(); ++y)
         for (int x = 0; x < grid.width(); ++x)
           if (grid.blocked(x, y))

@@ -22,8 +22,8 @@
 
 #include "taut/errors.hpp"
 #include "taut/graph_update.hpp"
-#include "taut/inflate.hpp"
 #include "taut/homotopy.hpp"
+#include "taut/inflate.hpp"
 #include "taut/io/graph_file.hpp"
 #include "taut/io/map_loader.hpp"
 #include "taut/query.hpp"
@@ -52,17 +52,15 @@ struct CellsArg {  // cells (x, y): a sequence of pairs or an N x 2 integer arra
 };
 }  // namespace tautpy
 
-#define TAUT_PY_NAMED_OBJECT(Type, Name)                                         \
-  template <>                                                                    \
-  struct type_caster<Type> {                                                     \
-    PYBIND11_TYPE_CASTER(Type, const_name(Name));                                \
-    bool load(handle src, bool) {                                                \
-      value.obj = reinterpret_borrow<object>(src);                               \
-      return true;                                                               \
-    }                                                                            \
-    static handle cast(const Type& v, return_value_policy, handle) {             \
-      return v.obj.inc_ref();                                                    \
-    }                                                                            \
+#define TAUT_PY_NAMED_OBJECT(Type, Name)                                                       \
+  template <>                                                                                  \
+  struct type_caster<Type> {                                                                   \
+    PYBIND11_TYPE_CASTER(Type, const_name(Name));                                              \
+    bool load(handle src, bool) {                                                              \
+      value.obj = reinterpret_borrow<object>(src);                                             \
+      return true;                                                                             \
+    }                                                                                          \
+    static handle cast(const Type& v, return_value_policy, handle) { return v.obj.inc_ref(); } \
   };
 namespace pybind11::detail {
 TAUT_PY_NAMED_OBJECT(tautpy::PointArg, "tuple[float, float]")
@@ -129,7 +127,9 @@ std::string num_text(double v) {
   return buf;
 }
 
-std::string repr_text(const py::handle& v) { return py::repr(v).cast<std::string>(); }
+std::string repr_text(const py::handle& v) {
+  return py::repr(v).cast<std::string>();
+}
 
 std::shared_ptr<PyMap> map_from_array(const py::array& array, std::optional<double> resolution,
                                       std::optional<std::tuple<double, double, double>> origin) {
@@ -205,9 +205,11 @@ std::shared_ptr<PyMap> map_from_state(const py::tuple& t) {
   for (size_t i = 0; i < n; ++i) cells[i] = (uint8_t(bits[i >> 3]) >> (i & 7)) & 1u;
   auto m = std::make_shared<PyMap>();
   m->grid = Grid::from_cells(int(w), int(h), cells);
-  if (m->grid.hash() != t[7].cast<uint64_t>()) bad_state("Map", "the cells do not match their hash");
+  if (m->grid.hash() != t[7].cast<uint64_t>())
+    bad_state("Map", "the cells do not match their hash");
   if (!t[4].is_none()) {
-    const auto [res, ox, oy, yaw, fh] = t[4].cast<std::tuple<double, double, double, double, int>>();
+    const auto [res, ox, oy, yaw, fh] =
+        t[4].cast<std::tuple<double, double, double, double, int>>();
     if (!(res > 0) || !std::isfinite(res) || fh != h) bad_state("Map", "bad world frame");
     m->frame = WorldFrame{res, ox, oy, yaw, fh};
   }
@@ -255,8 +257,8 @@ std::optional<std::pair<double, double>> finite_pair(const py::handle& v) {
   double xy[2];
   for (int i = 0; i < 2; ++i) {
     const py::object& e = (*items)[size_t(i)];
-    if (py::isinstance<py::bool_>(e) || !(is_integer(e) || py::isinstance<py::float_>(e) ||
-                                          py::hasattr(e, "__float__")))
+    if (py::isinstance<py::bool_>(e) ||
+        !(is_integer(e) || py::isinstance<py::float_>(e) || py::hasattr(e, "__float__")))
       return std::nullopt;
     xy[i] = py::float_(e).cast<double>();
     if (!std::isfinite(xy[i])) return std::nullopt;
@@ -276,7 +278,8 @@ Cell end_arg(const py::handle& v, const char* what, const Grid& grid, const Worl
     if (!p)
       throw py::type_error(std::string(what) +
                            " must be a pair of finite numbers (x, y) in metres with "
-                           "frame='world', got " + repr_text(v));
+                           "frame='world', got " +
+                           repr_text(v));
     const Cell c = world->to_cell(p->first, p->second);
     const std::string where =
         std::string(what) + " (" + num_text(p->first) + ", " + num_text(p->second) + ") m";
@@ -321,8 +324,8 @@ std::vector<AvoidRect> avoid_arg(const py::handle& v, const WorldFrame* world) {
       bool ok = bool(items);
       for (int j = 0; ok && j < 4; ++j) {
         const py::object& e = (*items)[size_t(j)];
-        ok = !py::isinstance<py::bool_>(e) && (is_integer(e) || py::isinstance<py::float_>(e) ||
-                                               py::hasattr(e, "__float__"));
+        ok = !py::isinstance<py::bool_>(e) &&
+             (is_integer(e) || py::isinstance<py::float_>(e) || py::hasattr(e, "__float__"));
         if (ok) q[j] = py::float_(e).cast<double>();
         ok = ok && std::isfinite(q[j]);
       }
@@ -393,7 +396,10 @@ constexpr auto kPollInterval = std::chrono::milliseconds(20);
 
 bool on_main_thread() {
   static const unsigned long main_ident = [] {
-    return py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+    return py::module_::import("threading")
+        .attr("main_thread")()
+        .attr("ident")
+        .cast<unsigned long>();
   }();
   return PyThread_get_thread_ident() == main_ident;
 }
@@ -661,9 +667,9 @@ Path path_arg(const py::handle& obj, size_t index) {
   return p;
 }
 
-py::list smooth(const PyGraph& g, const py::object& paths, double clearance,
-                double min_turn_radius, std::optional<double> sample_spacing, double max_speed,
-                double max_accel, const std::string& frame, double min_obstacle, int threads) {
+py::list smooth(const PyGraph& g, const py::object& paths, double clearance, double min_turn_radius,
+                std::optional<double> sample_spacing, double max_speed, double max_accel,
+                const std::string& frame, double min_obstacle, int threads) {
   if (frame != "grid" && frame != "world")
     throw py::value_error("frame must be 'grid' or 'world', got '" + frame + "'");
   const WorldFrame* world = g.map && g.map->frame ? &*g.map->frame : nullptr;
@@ -686,8 +692,7 @@ py::list smooth(const PyGraph& g, const py::object& paths, double clearance,
   std::vector<Path> list;
   for (const py::handle item : paths) list.push_back(path_arg(item, list.size()));
   const size_t min_cells = query::min_obstacle_cells(
-      min_obstacle, frame == "world" ? world->resolution * world->resolution : 1.0,
-      "min_obstacle");
+      min_obstacle, frame == "world" ? world->resolution * world->resolution : 1.0, "min_obstacle");
   std::vector<Trajectory> ts;
   {
     py::gil_scoped_release release;
@@ -712,8 +717,8 @@ std::string frame_repr(const WorldFrame& f) {
 }
 
 std::string map_repr(const PyMap& p) {
-  std::string s = "<taut.Map " + size_text(p.grid) + ", " +
-                  std::to_string(p.grid.blocked_count()) + " blocked, " + p.kind;
+  std::string s = "<taut.Map " + size_text(p.grid) + ", " + std::to_string(p.grid.blocked_count()) +
+                  " blocked, " + p.kind;
   if (p.frame) s += ", " + num_text(p.frame->resolution) + " m per cell";
   if (!p.path.empty()) s += ", from " + p.path;
   return s + ">";
@@ -739,7 +744,8 @@ std::string result_repr(const PyResult& r) {
   if (py::len(r.paths) > 0) {
     const PyPath& first = r.paths[0].cast<const PyPath&>();
     s += ", shortest " + fixed(first.length, 3);
-    if (!first.length_world.is_none()) s += " (" + fixed(first.length_world.cast<double>(), 3) + " m)";
+    if (!first.length_world.is_none())
+      s += " (" + fixed(first.length_world.cast<double>(), 3) + " m)";
   }
   return s + ">";
 }
@@ -789,8 +795,7 @@ std::vector<Cell> cells_arg(const CellsArg& arg, const char* what, const Grid& g
                          " must be a sequence of (x, y) cells or an N x 2 array, got " +
                          repr_text(obj));
   for (const py::handle item : obj) {
-    if (py::isinstance<py::str>(item) || !py::isinstance<py::sequence>(item) ||
-        py::len(item) != 2)
+    if (py::isinstance<py::str>(item) || !py::isinstance<py::sequence>(item) || py::len(item) != 2)
       throw bad("expected cells (x, y), got " + repr_text(item));
     const py::sequence xy = item.cast<py::sequence>();
     try {
@@ -840,11 +845,12 @@ PYBIND11_MODULE(_taut, m) {
     }
   });
 
-  py::class_<WorldFrame> world_frame(m, "WorldFrame",
-                         "Where a map lies in the world, as ROS map_server defines it: origin is\n"
-                         "the pose (x, y, yaw) of the lower-left corner of the map, resolution\n"
-                         "the metres per cell; world y grows up, map y down:\n"
-                         "world = origin + R(yaw) * resolution * (map_x, height - map_y).");
+  py::class_<WorldFrame> world_frame(
+      m, "WorldFrame",
+      "Where a map lies in the world, as ROS map_server defines it: origin is\n"
+      "the pose (x, y, yaw) of the lower-left corner of the map, resolution\n"
+      "the metres per cell; world y grows up, map y down:\n"
+      "world = origin + R(yaw) * resolution * (map_x, height - map_y).");
   world_frame
       .def(py::init([](double resolution, std::tuple<double, double, double> origin, int height) {
              const auto [ox, oy, yaw] = origin;
@@ -941,7 +947,8 @@ PYBIND11_MODULE(_taut, m) {
       .def_property_readonly(
           "kind", [](const PyMap& p) { return p.kind; }, "'movingai', 'ros' or 'array'")
       .def_property_readonly(
-          "path", [](const PyMap& p) { return p.path; }, "the file it was read from ('' for arrays)")
+          "path", [](const PyMap& p) { return p.path; },
+          "the file it was read from ('' for arrays)")
       .def_property_readonly(
           "frame", [](const PyMap& p) { return p.frame ? py::cast(*p.frame) : py::none(); },
           "the taut.WorldFrame (ROS maps, arrays given a resolution), or None")
@@ -971,8 +978,10 @@ PYBIND11_MODULE(_taut, m) {
               throw py::value_error("inflate: radius must be finite and >= 0, got " +
                                     num_text(radius));
             if (frame != "grid" && frame != "world")
-              throw py::value_error("inflate: frame must be 'grid' (cells) or 'world' (metres), "
-                                    "got '" + frame + "'");
+              throw py::value_error(
+                  "inflate: frame must be 'grid' (cells) or 'world' (metres), "
+                  "got '" +
+                  frame + "'");
             if (frame == "world" && !p.frame)
               throw py::value_error("inflate: frame='world' needs a map with a world frame");
             auto out = std::make_shared<PyMap>(p);
@@ -1080,9 +1089,10 @@ PYBIND11_MODULE(_taut, m) {
           "iterates over the paths, shortest first")
       .def("__repr__", &result_repr);
 
-  py::class_<PyTrajectory>(m, "Trajectory",
-                           "A smooth curve for one path (Graph.smooth), or why its class has none.\n"
-                           "Arrays are float64 numpy arrays, one row per sample, in map units.")
+  py::class_<PyTrajectory>(
+      m, "Trajectory",
+      "A smooth curve for one path (Graph.smooth), or why its class has none.\n"
+      "Arrays are float64 numpy arrays, one row per sample, in map units.")
       .def_readonly("status", &PyTrajectory::status, "'ok' or 'infeasible'")
       .def_readonly("reason", &PyTrajectory::reason,
                     "'' when ok, else 'start_too_close', 'goal_too_close', 'turn_too_tight',\n"
@@ -1101,17 +1111,19 @@ PYBIND11_MODULE(_taut, m) {
       .def_readonly("time", &PyTrajectory::time, "N seconds, with max_speed; else None")
       .def_readonly("speed", &PyTrajectory::speed, "N speeds (map units/s), with max_speed")
       .def_readonly("duration", &PyTrajectory::duration, "seconds, with max_speed")
-      .def("__len__", [](const PyTrajectory& t) { return t.points.shape(0); }, "samples")
+      .def(
+          "__len__", [](const PyTrajectory& t) { return t.points.shape(0); }, "samples")
       .def("__repr__", [](const PyTrajectory& t) {
         return t.status == "ok" ? "<taut.Trajectory ok, length " + std::to_string(t.length) + ", " +
                                       std::to_string(t.points.shape(0)) + " samples>"
                                 : "<taut.Trajectory infeasible: " + t.reason + ">";
       });
 
-  py::class_<PyGraph> graph_class(m, "Graph",
-                      "The tangent graph of a map (taut.build_graph, taut.load_graph): immutable,\n"
-                      "shareable between threads; answers queries with find_paths. Pickles\n"
-                      "with its map, in the graph file format.");
+  py::class_<PyGraph> graph_class(
+      m, "Graph",
+      "The tangent graph of a map (taut.build_graph, taut.load_graph): immutable,\n"
+      "shareable between threads; answers queries with find_paths. Pickles\n"
+      "with its map, in the graph file format.");
   graph_class
       .def_property_readonly(
           "node_count", [](const PyGraph& g) { return g.graph->node_count(); },
@@ -1135,8 +1147,7 @@ PYBIND11_MODULE(_taut, m) {
            py::kw_only(), py::arg("max_memory_mb") = (long long)Budget::kDefaultMemoryMb,
            py::arg("max_partial_paths") = 0, py::arg("cancel") = py::none(),
            py::arg("max_turn") = py::none(), py::arg("max_length_ratio") = py::none(),
-           py::arg("avoid") = py::tuple(), py::arg("frame") = "grid",
-           py::arg("min_obstacle") = 0.0,
+           py::arg("avoid") = py::tuple(), py::arg("frame") = "grid", py::arg("min_obstacle") = 0.0,
            "Up to k paths from the centre of the start cell to that of the goal, each in its\n"
            "own homotopy class (the options of `taut paths`).\n"
            "\n"
@@ -1176,8 +1187,7 @@ PYBIND11_MODULE(_taut, m) {
            [](const PyGraph& g) {
              return "<taut.Graph " + std::to_string(g.graph->node_count()) + " nodes, " +
                     std::to_string(g.graph->edge_count()) + " edges, of a " +
-                    (g.map ? size_text(g.map->grid) + " " + g.map->kind : std::string()) +
-                    " map>";
+                    (g.map ? size_text(g.map->grid) + " " + g.map->kind : std::string()) + " map>";
            })
       .def(py::pickle(
           [](const PyGraph& g) {

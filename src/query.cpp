@@ -66,8 +66,8 @@ SearchKind parse_search(std::string_view text, std::string_view name) {
 
 std::string end_problem(const Grid& grid, Cell c) {
   if (!grid.in_bounds(c))
-    return "is outside the " + std::to_string(grid.width()) + "x" +
-           std::to_string(grid.height()) + " map";
+    return "is outside the " + std::to_string(grid.width()) + "x" + std::to_string(grid.height()) +
+           " map";
   if (grid.blocked(c)) return "is a blocked cell";
   return {};
 }
@@ -98,8 +98,8 @@ size_t check_max_memory(long long mb, std::string_view name) {
 
 size_t check_max_partial(long long n, std::string_view name) {
   if (n < 0)
-    fail(name, " must be 0 (none) or a positive number of partial paths, found " +
-                   std::to_string(n));
+    fail(name,
+         " must be 0 (none) or a positive number of partial paths, found " + std::to_string(n));
   return size_t(n);
 }
 

@@ -31,12 +31,18 @@ namespace taut {
 
 const char* to_string(TrajectoryIssue issue) {
   switch (issue) {
-    case TrajectoryIssue::none: return "none";
-    case TrajectoryIssue::start_too_close: return "start_too_close";
-    case TrajectoryIssue::goal_too_close: return "goal_too_close";
-    case TrajectoryIssue::turn_too_tight: return "turn_too_tight";
-    case TrajectoryIssue::gap_too_narrow: return "gap_too_narrow";
-    case TrajectoryIssue::class_changed: return "class_changed";
+    case TrajectoryIssue::none:
+      return "none";
+    case TrajectoryIssue::start_too_close:
+      return "start_too_close";
+    case TrajectoryIssue::goal_too_close:
+      return "goal_too_close";
+    case TrajectoryIssue::turn_too_tight:
+      return "turn_too_tight";
+    case TrajectoryIssue::gap_too_narrow:
+      return "gap_too_narrow";
+    case TrajectoryIssue::class_changed:
+      return "class_changed";
   }
   return "unknown";
 }
@@ -63,9 +69,9 @@ void validate(const TrajectoryOptions& o) {
 
 namespace {
 
-constexpr int64_t kFine = int64_t{1} << 20;       // fine units per cell
-constexpr int64_t kFinePerDoubled = kFine / 2;    // doubled coordinates to fine units
-constexpr size_t kMaxSamples = size_t{1} << 22;   // per trajectory
+constexpr int64_t kFine = int64_t{1} << 20;      // fine units per cell
+constexpr int64_t kFinePerDoubled = kFine / 2;   // doubled coordinates to fine units
+constexpr size_t kMaxSamples = size_t{1} << 22;  // per trajectory
 constexpr double kPi = std::numbers::pi;
 
 using Wide = __int128;
@@ -73,22 +79,39 @@ using Wide = __int128;
 struct Vec {
   double x = 0, y = 0;
 };
-Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
-Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
-Vec operator*(double k, Vec a) { return {k * a.x, k * a.y}; }
-double dotv(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
-double crossv(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
-double norm(Vec a) { return std::sqrt(a.x * a.x + a.y * a.y); }
+Vec operator+(Vec a, Vec b) {
+  return {a.x + b.x, a.y + b.y};
+}
+Vec operator-(Vec a, Vec b) {
+  return {a.x - b.x, a.y - b.y};
+}
+Vec operator*(double k, Vec a) {
+  return {k * a.x, k * a.y};
+}
+double dotv(Vec a, Vec b) {
+  return a.x * b.x + a.y * b.y;
+}
+double crossv(Vec a, Vec b) {
+  return a.x * b.y - a.y * b.x;
+}
+double norm(Vec a) {
+  return std::sqrt(a.x * a.x + a.y * a.y);
+}
 Vec unit(Vec a) {
   const double n = norm(a);
   return n > 0 ? (1 / n) * a : Vec{1, 0};
 }
-Vec left(Vec a) { return {-a.y, a.x}; }  // turned a quarter towards positive cross products
+// Turned a quarter towards positive cross products.
+Vec left(Vec a) {
+  return {-a.y, a.x};
+}
 Vec rotate(Vec a, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   return {c * a.x - s * a.y, s * a.x + c * a.y};
 }
-Vec map_units(Point doubled) { return {doubled.x / 2.0, doubled.y / 2.0}; }
+Vec map_units(Point doubled) {
+  return {doubled.x / 2.0, doubled.y / 2.0};
+}
 
 double segment_distance(Vec w, Vec p, Vec q) {
   const Vec d = q - p;
@@ -149,20 +172,20 @@ bool segment_clear_of_square(Point a, Point b, int64_t x0, int64_t y0, int64_t x
 }
 
 struct Bend {
-  Vec v;             // the corner, map units
-  int side = 0;      // +1: the curve turns towards positive cross products around it
+  Vec v;         // the corner, map units
+  int side = 0;  // +1: the curve turns towards positive cross products around it
   bool inserted = false;
-  Vec push;          // added to the circle centre's direction from the corner (see assemble)
+  Vec push;  // added to the circle centre's direction from the corner (see assemble)
 };
 
 struct Piece {
-  Vec p;           // start point
-  Vec t;           // unit heading at the start
+  Vec p;               // start point
+  Vec t;               // unit heading at the start
   double heading = 0;  // its angle
-  double len = 0;  // arc length
+  double len = 0;      // arc length
   double curvature = 0;
-  Vec c;            // arc centre
-  double r = 0;     // arc radius (0: a straight piece)
+  Vec c;         // arc centre
+  double r = 0;  // arc radius (0: a straight piece)
   int side = 0;
 };
 
@@ -466,13 +489,13 @@ size_t first_unclear(const Grid& grid, const std::vector<int32_t>& rings,
       for (int x = std::max(0, cx0 - reach); x <= std::min(w - 1, cx1 + reach); ++x) {
         if (!grid.blocked(x, y)) continue;
         // Box to box first: a square R away from the segment's box is R away from it.
-        const Wide gx = std::max<int64_t>({x * kFine - std::max(a.x, b.x), 0,
-                                           std::min(a.x, b.x) - (x + 1) * kFine});
-        const Wide gy = std::max<int64_t>({y * kFine - std::max(a.y, b.y), 0,
-                                           std::min(a.y, b.y) - (y + 1) * kFine});
+        const Wide gx = std::max<int64_t>(
+            {x * kFine - std::max(a.x, b.x), 0, std::min(a.x, b.x) - (x + 1) * kFine});
+        const Wide gy = std::max<int64_t>(
+            {y * kFine - std::max(a.y, b.y), 0, std::min(a.y, b.y) - (y + 1) * kFine});
         if (gx * gx + gy * gy >= r2) continue;
-        if (!segment_clear_of_square(a, b, x * kFine, y * kFine, (x + 1) * kFine,
-                                     (y + 1) * kFine, r2)) {
+        if (!segment_clear_of_square(a, b, x * kFine, y * kFine, (x + 1) * kFine, (y + 1) * kFine,
+                                     r2)) {
           cell_out = {x, y};
           return i;
         }
@@ -621,11 +644,11 @@ bool TrajectoryPlanner::sample_and_check(const Path& path, const TrajectoryOptio
   const size_t bad = first_unclear(grid_, rings_, fine, R, rq, cell);
   if (bad != SIZE_MAX) {
     out.issue = TrajectoryIssue::gap_too_narrow;
-    out.detail = "the curve passes closer than the clearance to " +
-                 (cell.x < 0 ? std::string("the map's edge")
-                             : "occupied cell " + std::to_string(cell.x) + "," +
-                                   std::to_string(cell.y)) +
-                 " at " + where({out.samples[bad].x, out.samples[bad].y});
+    out.detail =
+        "the curve passes closer than the clearance to " +
+        (cell.x < 0 ? std::string("the map's edge")
+                    : "occupied cell " + std::to_string(cell.x) + "," + std::to_string(cell.y)) +
+        " at " + where({out.samples[bad].x, out.samples[bad].y});
     out.samples.clear();
     if (!may_retry || cell.x < 0) return false;
     // Round the cell's convex corner nearest the sample, where the curve meets it: on a
@@ -649,7 +672,7 @@ bool TrajectoryPlanner::sample_and_check(const Path& path, const TrajectoryOptio
     size_t line = k / 2;  // pieces: line 0, arc 1, line 1, arc 2, ...
     if (k % 2 == 1) {
       const Piece& arc = b.pieces[k];
-          // The arc at node (k + 1) / 2: before it when the sample is in the arc's first half.
+      // The arc at node (k + 1) / 2: before it when the sample is in the arc's first half.
       double into = 0;
       for (size_t i = 0; i < k; ++i) into += b.pieces[i].len;
       const double u = double(bad) * s - into;
@@ -684,17 +707,17 @@ Trajectory TrajectoryPlanner::plan(const Path& path, const TrajectoryOptions& o)
     Point cell;
     if (first_unclear(grid_, rings_, one, R, rq, cell) != SIZE_MAX) {
       out.issue = start ? TrajectoryIssue::start_too_close : TrajectoryIssue::goal_too_close;
-      out.detail = std::string(start ? "the start " : "the goal ") + where(map_units(e)) +
-                   " is closer than the clearance to " +
-                   (cell.x < 0 ? std::string("the map's edge")
-                               : "occupied cell " + std::to_string(cell.x) + "," +
-                                     std::to_string(cell.y));
+      out.detail =
+          std::string(start ? "the start " : "the goal ") + where(map_units(e)) +
+          " is closer than the clearance to " +
+          (cell.x < 0 ? std::string("the map's edge")
+                      : "occupied cell " + std::to_string(cell.x) + "," + std::to_string(cell.y));
       return out;
     }
   }
   if (path.points.front() == path.points.back()) {
-    out.samples.push_back({map_units(path.points.front()).x, map_units(path.points.front()).y,
-                           0, 0, 0, 0, 0});
+    out.samples.push_back(
+        {map_units(path.points.front()).x, map_units(path.points.front()).y, 0, 0, 0, 0, 0});
     time_stamps(out, o);
     return out;
   }
@@ -714,8 +737,9 @@ Trajectory TrajectoryPlanner::plan(const Path& path, const TrajectoryOptions& o)
   }
   if (!out.feasible()) {
     if (out.issue == TrajectoryIssue::gap_too_narrow)
-      out.detail += " (the class passes a gap narrower than twice the clearance there, or an "
-                    "obstacle too close to a rounded bend)";
+      out.detail +=
+          " (the class passes a gap narrower than twice the clearance there, or an "
+          "obstacle too close to a rounded bend)";
     out.samples.clear();
     out.length = 0;
     out.arcs = 0;

@@ -31,8 +31,12 @@ std::string pair_text(const std::string& x, const std::string& y) {
   s += ')';
   return s;
 }
-std::string pt(Point p) { return pair_text(unit(p.x), unit(p.y)); }
-std::string cell(Cell c) { return pair_text(std::to_string(c.x), std::to_string(c.y)); }
+std::string pt(Point p) {
+  return pair_text(unit(p.x), unit(p.y));
+}
+std::string cell(Cell c) {
+  return pair_text(std::to_string(c.x), std::to_string(c.y));
+}
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.12g", v);
@@ -227,7 +231,8 @@ VerifyReport verify_answer(const Grid& grid, Cell start, Cell goal,
   VerifyReport report;
   for (const auto& [name, c] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
     const std::string problem = query::end_problem(grid, c);
-    if (!problem.empty()) report.problems.push_back(std::string(name) + " " + cell(c) + " " + problem);
+    if (!problem.empty())
+      report.problems.push_back(std::string(name) + " " + cell(c) + " " + problem);
   }
   if (!report.ok()) return report;
 

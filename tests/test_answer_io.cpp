@@ -251,7 +251,9 @@ TEST(Svg, MergedRunsPathsMarkersAndLegend) {
 }
 
 TEST(AnswerIo, NestingDepthIsLimitedBeforeParsing) {
-  const auto nested = [](int depth) { return std::string(size_t(depth), '[') + std::string(size_t(depth), ']'); };
+  const auto nested = [](int depth) {
+    return std::string(size_t(depth), '[') + std::string(size_t(depth), ']');
+  };
   EXPECT_NO_THROW(io::check_json_depth(nested(io::kMaxJsonDepth), "a.json"));
   EXPECT_THROW(io::check_json_depth(nested(io::kMaxJsonDepth + 1), "a.json"), InputError);
   // Brackets in strings (escaped quotes included) do not count.

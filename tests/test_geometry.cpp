@@ -58,8 +58,8 @@ TEST(Geometry, SegmentsTouchMatchesEnumeration) {
     const bool want = touch_by_enumeration(a, b, c, d);
     touching += want;
     ASSERT_EQ(segments_touch(a, b, c, d), want)
-        << a.x << "," << a.y << " " << b.x << "," << b.y << " / " << c.x << "," << c.y << " "
-        << d.x << "," << d.y;
+        << a.x << "," << a.y << " " << b.x << "," << b.y << " / " << c.x << "," << c.y << " " << d.x
+        << "," << d.y;
   }
   EXPECT_GT(touching, 20000u);  // both outcomes are common
 }
@@ -101,10 +101,10 @@ TEST(Geometry, TautTurnAndTangencyMatchAngles) {
             const double ab = turn_angle(a, b), aq = turn_angle(a, q.dir());
             bool taut = false;
             if (std::abs(ab) > kSlack && std::abs(ab) < M_PI - kSlack)
-              taut = ab > 0 ? (aq > kSlack && aq < ab - kSlack) : (aq < -kSlack && aq > ab + kSlack);
-            ASSERT_EQ(taut_turn(a, v, b, q), taut)
-                << "q " << int(q.qx) << "," << int(q.qy) << " a " << ax << "," << ay << " b " << bx
-                << "," << by;
+              taut =
+                  ab > 0 ? (aq > kSlack && aq < ab - kSlack) : (aq < -kSlack && aq > ab + kSlack);
+            ASSERT_EQ(taut_turn(a, v, b, q), taut) << "q " << int(q.qx) << "," << int(q.qy) << " a "
+                                                   << ax << "," << ay << " b " << bx << "," << by;
           }
       }
   }

@@ -114,8 +114,8 @@ TEST(GraphFile, LayoutIsAsDocumented) {
   for (int i = 0; i < 8; ++i) sum |= uint64_t(uint8_t(b[b.size() - 8 + i])) << (8 * i);
   EXPECT_EQ(sum, io::graph_checksum({b.data(), b.size() - 8}));
   EXPECT_EQ(io::graph_checksum(""), 0x2d06800538d394c2ull);  // XXH3-64 of nothing, seed 0
-  EXPECT_EQ(io::fnv1a64(""), 0xcbf29ce484222325ull);   // the FNV-1a offset basis
-  EXPECT_EQ(io::fnv1a64("a"), 0xaf63dc4c8601ec8cull);  // published FNV-1a 64 test vector
+  EXPECT_EQ(io::fnv1a64(""), 0xcbf29ce484222325ull);         // the FNV-1a offset basis
+  EXPECT_EQ(io::fnv1a64("a"), 0xaf63dc4c8601ec8cull);        // published FNV-1a 64 test vector
   // The arrays in their documented places: the reverse of every directed edge last.
   const size_t reverse_at = 52 + 16 * n + 12 * d;
   for (size_t e = 0; e < d; ++e) {

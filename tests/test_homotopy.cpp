@@ -348,7 +348,8 @@ TEST(Homotopy, SignaturesOfTwoObstaclesKeepTheirOrder) {
   ASSERT_EQ(h.obstacle_count(), 2u);
   const Point s{1, 5}, g{13, 5};  // cells (0,2) and (6,2)
   const std::string over_both = h.signature(std::vector<Point>{s, {2, 2}, {12, 2}, g});
-  const std::string over_first = h.signature(std::vector<Point>{s, {2, 2}, {4, 2}, {4, 4}, {10, 4}, g});
+  const std::string over_first =
+      h.signature(std::vector<Point>{s, {2, 2}, {4, 2}, {4, 4}, {10, 4}, g});
   const std::string over_second = h.signature(std::vector<Point>{s, {10, 4}, {10, 2}, {12, 2}, g});
   EXPECT_EQ(over_both, "+1,1 +5,1");
   EXPECT_EQ(over_first, "+1,1");

@@ -81,7 +81,8 @@ TEST(Limits, ResidentMemoryFollowsTheCap) {
   const long grown_kb = max_rss_kb() - before_kb;
   EXPECT_EQ(r.status, Status::memory_limit);
   // ASan keeps freed blocks in a quarantine (256 MB by default) and pads every block.
-  const long bound_kb = long(o.budget.max_partial_paths * 150 / 1024) + (kSanitized ? 640 : 64) * 1024;
+  const long bound_kb =
+      long(o.budget.max_partial_paths * 150 / 1024) + (kSanitized ? 640 : 64) * 1024;
   EXPECT_LE(grown_kb, bound_kb) << "peak partial paths " << r.stats.peak_partial_paths;
   RecordProperty("rss_growth_kb", int(grown_kb));
 }

@@ -73,7 +73,9 @@ TEST(Query, EndsAreFreeCellsOfTheMap) {
   EXPECT_EQ(query::end_problem(g, {7, 2}), "is outside the 7x5 map");
   EXPECT_EQ(query::end_problem(g, {-1, 0}), "is outside the 7x5 map");
   EXPECT_EQ(query::end_problem(g, {2, 2}), "is a blocked cell");
-  EXPECT_EQ(message_of([&] { query::check_end(g, {2, 2}, "--start 2,2"); }),
+  EXPECT_EQ(message_of([&] {
+              query::check_end(g, {2, 2}, "--start 2,2");
+            }),
             "--start 2,2 is a blocked cell");
 }
 
@@ -130,9 +132,8 @@ TEST(Query, MinObstacleIsAnAreaRoundedUpToCells) {
   EXPECT_EQ(query::min_obstacle_cells(1e300, 1, "--min-obstacle"), size_t{1} << 50);
   EXPECT_EQ(message_of([] { query::min_obstacle_cells(-1, 1, "--min-obstacle"); }),
             "--min-obstacle must be an area >= 0, found -1");
-  EXPECT_NE(message_of([] {
-              query::min_obstacle_cells(std::numeric_limits<double>::infinity(), 1, "m");
-            }),
+  EXPECT_NE(message_of(
+                [] { query::min_obstacle_cells(std::numeric_limits<double>::infinity(), 1, "m"); }),
             "");
 }
 
@@ -141,15 +142,23 @@ TEST(Query, ValidateMakesTheLibrarysChecks) {
   g.set_blocked(2, 2, true);
   QueryOptions o;
   EXPECT_EQ(message_of([&] { query::validate(g, {0, 0}, {6, 4}, o); }), "");
-  EXPECT_EQ(message_of([&] { query::validate(g, {7, 2}, {6, 4}, o); }),
+  EXPECT_EQ(message_of([&] {
+              query::validate(g, {7, 2}, {6, 4}, o);
+            }),
             "start (7,2) is outside the 7x5 map");
-  EXPECT_EQ(message_of([&] { query::validate(g, {0, 0}, {2, 2}, o); }),
+  EXPECT_EQ(message_of([&] {
+              query::validate(g, {0, 0}, {2, 2}, o);
+            }),
             "goal (2,2) is a blocked cell");
   o.k = 0;
-  EXPECT_EQ(message_of([&] { query::validate(g, {0, 0}, {6, 4}, o); }),
+  EXPECT_EQ(message_of([&] {
+              query::validate(g, {0, 0}, {6, 4}, o);
+            }),
             "k must be at least 1, found 0");
   o.unlimited_k = true;
-  EXPECT_NE(message_of([&] { query::validate(g, {0, 0}, {6, 4}, o); }).find("length bound"),
+  EXPECT_NE(message_of([&] {
+              query::validate(g, {0, 0}, {6, 4}, o);
+            }).find("length bound"),
             std::string::npos);
   o.constraints.max_length_ratio = 1.5;
   EXPECT_EQ(message_of([&] { query::validate(g, {0, 0}, {6, 4}, o); }), "");

@@ -113,9 +113,9 @@ TEST(Search, ClassSignaturesFollowAMovingStart) {
     const char* map;
     Cell start, goal;
   };
-  for (const Query& q : {Query{"Berlin_1_256", {59, 72}, {109, 214}},
-                         Query{"room-64-64-8", {3, 3}, {60, 58}},
-                         Query{"lak303d", {10, 113}, {11, 112}}}) {
+  for (const Query& q :
+       {Query{"Berlin_1_256", {59, 72}, {109, 214}}, Query{"room-64-64-8", {3, 3}, {60, 58}},
+        Query{"lak303d", {10, 113}, {11, 112}}}) {
     SCOPED_TRACE(q.map);
     const Grid grid = io::read_movingai_map(std::string(TAUT_DATA_DIR) + "/maps/" + q.map + ".map");
     const TangentGraph g = TangentGraph::build(grid);
@@ -158,8 +158,8 @@ TEST(Search, ClassSignaturesFollowAMovingStart) {
         for (const Path& n : r1.paths)
           if (std::equal(n.points.begin() + 1, n.points.end(), p.points.begin() + 1,
                          p.points.end())) {
-            EXPECT_EQ(words.signature(n.points), sig) << "rank " << rank << " from " << c.x
-                                                      << "," << c.y;
+            EXPECT_EQ(words.signature(n.points), sig)
+                << "rank " << rank << " from " << c.x << "," << c.y;
             ++followed;
           }
       }

@@ -119,7 +119,7 @@ constexpr size_t kBundledCap = 300'000;
 
 struct Tally {
   size_t cases = 0, skipped = 0, paths = 0;
-  size_t bounds = 0;  // simplicity-aware bounds the best-first searches computed
+  size_t bounds = 0;         // simplicity-aware bounds the best-first searches computed
   size_t vertex_bounds = 0;  // of those, searched passing some vertices once at most
 };
 
@@ -144,9 +144,8 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
     SearchKind kind;
     uint64_t after, waiting, vertex;
   };
-  for (const Run run :
-       {Run{SearchKind::best, 0, 4096, 0}, Run{SearchKind::best, 0, 1, 64},
-        Run{SearchKind::best, 64, 4096, 64}, Run{SearchKind::paper, 64, 4096, 64}})
+  for (const Run run : {Run{SearchKind::best, 0, 4096, 0}, Run{SearchKind::best, 0, 1, 64},
+                        Run{SearchKind::best, 64, 4096, 64}, Run{SearchKind::paper, 64, 4096, 64}})
     for (int k : run.kind == SearchKind::best ? best_ks : paper_ks) {
       if (k < 1) continue;
       const SearchKind kind = run.kind;
@@ -154,12 +153,11 @@ void check_against_enumeration(const Grid& grid, const TangentGraph& graph, Cell
           query(graph, s, g, k, kind, 20'000'000, run.after, run.waiting, run.vertex);
       tally.bounds += r.stats.simple_bounds;
       tally.vertex_bounds += r.stats.vertex_bounds;
-      const std::string what = where + "search " + std::string(to_string(kind)) +
-                               " K=" + std::to_string(k) + " bound after " +
-                               std::to_string(run.after) + " waiting " +
-                               std::to_string(run.waiting) + " vertex " +
-                               std::to_string(run.vertex) + " status " +
-                               std::string(to_string(r.status)) + "\n";
+      const std::string what =
+          where + "search " + std::string(to_string(kind)) + " K=" + std::to_string(k) +
+          " bound after " + std::to_string(run.after) + " waiting " + std::to_string(run.waiting) +
+          " vertex " + std::to_string(run.vertex) + " status " + std::string(to_string(r.status)) +
+          "\n";
       const VerifyReport v = verify_answer(grid, s, g, r.paths);
       EXPECT_TRUE(v.ok()) << what << report(v) << "answer:\n" << show(r.paths);
       EXPECT_TRUE(r.reachable) << what;
@@ -290,7 +288,7 @@ TEST(SearchReference, NeighbouringPairsMatchTheEnumeration) {
   }
   EXPECT_GT(tally.cases, 120u);
   EXPECT_LT(tally.skipped, tally.cases);
-  EXPECT_GT(tally.bounds, 100u);  // the bound was exercised, not only the plain heuristic
+  EXPECT_GT(tally.bounds, 100u);       // the bound was exercised, not only the plain heuristic
   EXPECT_GT(tally.vertex_bounds, 0u);  // and its search with vertices passed once at most
 }
 

@@ -34,7 +34,8 @@ using io::Json;
 // A server on an ephemeral loopback port, serving from a thread until the fixture ends.
 class Running {
  public:
-  Running(std::shared_ptr<const TangentGraph> graph, std::string name, viewer::ServeLimits limits = {})
+  Running(std::shared_ptr<const TangentGraph> graph, std::string name,
+          viewer::ServeLimits limits = {})
       : server_(std::move(graph), {std::move(name), std::nullopt, 12.5}, limits) {
     port_ = server_.bind("127.0.0.1", 0);
     thread_ = std::thread([this] { server_.listen(); });
@@ -395,9 +396,9 @@ TEST(Server, TrajectoriesOnRequest) {
   EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&sample_spacing=0.01")
                 .find("at least 0.05"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&min_turn_radius=65")
-                .find("at most 64"),
-            std::string::npos);
+  EXPECT_NE(
+      bad(c, "/api/paths?start=59,72&goal=109,214&smooth=1&min_turn_radius=65").find("at most 64"),
+      std::string::npos);
   // 1000 curves of about 160 cells at 0.05: more than a million samples.
   EXPECT_NE(bad(c, "/api/paths?start=59,72&goal=109,214&k=1000&smooth=1&sample_spacing=0.05")
                 .find("raise sample_spacing or lower k"),
@@ -433,8 +434,9 @@ TEST(Server, BadRequestsGet400WithAMessage) {
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=2.5").find("expected a whole number"),
             std::string::npos);
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&search=dfs").find("search must be 'best' or 'paper'"),
-            std::string::npos);
+  EXPECT_NE(
+      bad(c, "/api/paths?start=0,1&goal=2,1&search=dfs").find("search must be 'best' or 'paper'"),
+      std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&K=3").find("unknown parameter 'K'"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&k=3&k=4").find("'k' given twice"),
@@ -450,8 +452,7 @@ TEST(Server, BadRequestsGet400WithAMessage) {
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=181").find("(0, 180]"),
             std::string::npos);
   // As on the command line and in Python: a constraint given is on; leaving it out turns it off.
-  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=0").find("(0, 180]"),
-            std::string::npos);
+  EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_turn=0").find("(0, 180]"), std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&max_length_ratio=0").find("at least 1"),
             std::string::npos);
   EXPECT_NE(bad(c, "/api/paths?start=0,1&goal=2,1&avoid=1,1,0,0").find("X0 must not exceed X1"),
@@ -535,8 +536,8 @@ TEST(Server, EditsUpdateTheGraphAndTheAnswers) {
   EXPECT_EQ(open["reachable"], true);
   std::vector<std::string> gap = walled;
   gap[4][5] = '.';
-  const auto answer = find_paths(TangentGraph::build(test::grid_from_rows(gap)), {0, 2}, {6, 2},
-                                 QueryOptions{});
+  const auto answer =
+      find_paths(TangentGraph::build(test::grid_from_rows(gap)), {0, 2}, {6, 2}, QueryOptions{});
   ASSERT_EQ(open["paths"].size(), answer.paths.size());
   for (size_t i = 0; i < answer.paths.size(); ++i)
     EXPECT_EQ(open["paths"][i]["length"].get<double>(), answer.paths[i].length);
@@ -1095,13 +1096,13 @@ TEST(Server, RespondWithoutSockets) {
                 "GET / HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n", {}, req)
                 .status,
             501);
-  EXPECT_EQ(
-      viewer::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n", {}, req)
-          .status,
-      413);
-  EXPECT_EQ(
-      viewer::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req).status,
-      414);
+  EXPECT_EQ(viewer::parse_http_request("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\n\r\n",
+                                       {}, req)
+                .status,
+            413);
+  EXPECT_EQ(viewer::parse_http_request("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n", {}, req)
+                .status,
+            414);
 }
 
 }  // namespace

@@ -249,7 +249,8 @@ TEST(TangentGraph, FromPartsRejectsAnEdgeWithoutItsReverse) {
 Grid pinch_map(int w) {
   std::vector<std::string> rows(size_t(w), std::string(size_t(w), '.'));
   for (int y = 0; y + 1 < w; y += 4)
-    for (int x = 0; x + 1 < w; x += 4) rows[size_t(y)][size_t(x)] = rows[size_t(y + 1)][size_t(x + 1)] = '@';
+    for (int x = 0; x + 1 < w; x += 4)
+      rows[size_t(y)][size_t(x)] = rows[size_t(y + 1)][size_t(x + 1)] = '@';
   return test::grid_from_rows(rows);
 }
 

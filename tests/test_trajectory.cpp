@@ -41,8 +41,8 @@ bool seg_cross(V a, V b, V c, V d) {
 double seg_square(V a, V b, int x, int y) {
   auto inside = [&](V p) { return p.x >= x && p.x <= x + 1 && p.y >= y && p.y <= y + 1; };
   if (inside(a) || inside(b)) return 0;
-  const V c[4] = {{double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0},
-                  {double(x), y + 1.0}};
+  const V c[4] = {
+      {double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0}, {double(x), y + 1.0}};
   for (int i = 0; i < 4; ++i)
     if (seg_cross(a, b, c[i], c[(i + 1) % 4])) return 0;
   auto box = [&](V p) {
@@ -68,8 +68,7 @@ double clearance_of(const Grid& g, const std::vector<V>& p, double R, bool all_c
   double best = 1e300;
   for (size_t i = 0; i + 1 < std::max<size_t>(p.size(), 2); ++i) {
     const V a = p[i], b = p[p.size() == 1 ? 0 : i + 1];
-    for (const V& e : {a, b})
-      best = std::min({best, e.x, e.y, g.width() - e.x, g.height() - e.y});
+    for (const V& e : {a, b}) best = std::min({best, e.x, e.y, g.width() - e.x, g.height() - e.y});
     int x0 = 0, y0 = 0, x1 = g.width() - 1, y1 = g.height() - 1;
     if (!all_cells) {
       const int m = int(std::ceil(R)) + 2;
@@ -351,7 +350,8 @@ TEST(Trajectory, ThreadsDoNotChangeTheAnswer) {
   o.clearance = 0.25;
   o.min_turn_radius = 1;
   const TrajectoryPlanner planner(g);
-  const std::vector<Trajectory> a = planner.plan_all(paths, o, 1), b = planner.plan_all(paths, o, 3);
+  const std::vector<Trajectory> a = planner.plan_all(paths, o, 1),
+                                b = planner.plan_all(paths, o, 3);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].issue, b[i].issue);
@@ -399,8 +399,8 @@ TEST(Trajectory, RosDepotMapAllChecksHold) {
   const io::LoadedMap map = io::load_map(std::string(TAUT_DATA_DIR) + "/ros/depot.yaml");
   ASSERT_TRUE(map.frame.has_value());
   const double res = map.frame->resolution;
-  const std::vector<Path> paths = query(map.grid, map.frame->to_cell(2, 2),
-                                        map.frame->to_cell(28, 13), 20);
+  const std::vector<Path> paths =
+      query(map.grid, map.frame->to_cell(2, 2), map.frame->to_cell(28, 13), 20);
   ASSERT_EQ(paths.size(), 20u);
   TrajectoryOptions o;
   o.clearance = 0.2 / res;

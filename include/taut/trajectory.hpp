@@ -58,8 +58,8 @@ const char* to_string(TrajectoryIssue issue);
 /// @brief One sample of a trajectory.
 struct TrajectorySample {
   double x = 0, y = 0;  ///< map units, multiples of 2^-20 (what the checks read, exactly)
-  double s = 0;          ///< arc length from the start along the curve, map units
-  double heading = 0;    ///< radians, atan2(dy, dx) of the direction of travel (y is the row)
+  double s = 0;         ///< arc length from the start along the curve, map units
+  double heading = 0;   ///< radians, atan2(dy, dx) of the direction of travel (y is the row)
   /// Signed curvature of the curve at s: 0 on a straight piece, +-1/radius on an arc,
   /// positive where the heading increases. Piecewise constant: a sample on a joint takes the
   /// piece it starts.

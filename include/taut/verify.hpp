@@ -3,8 +3,8 @@
 #pragma once
 
 #include <cstddef>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "taut/grid.hpp"

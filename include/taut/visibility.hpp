@@ -81,8 +81,7 @@ class VisibilityScanner {
   template <class Visit>
   void scan_canonical(const Frame& f, Point src, bool include_vertical, ScanBuffer& buf,
                       Visit&& visit) const {
-    scan_canonical(f, src, Interval{Slope{0, 1}, Slope{1, 0}, include_vertical, false}, buf,
-                   visit);
+    scan_canonical(f, src, Interval{Slope{0, 1}, Slope{1, 0}, include_vertical, false}, buf, visit);
   }
   // The same from the rays of one slope interval.
   template <class Visit>

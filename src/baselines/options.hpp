@@ -17,7 +17,7 @@ namespace taut::baselines {
 
 /// @brief Budgets and parameters of one baseline query.
 struct BaselineOptions {
-  int k = 10;                                 ///< number of classes wanted (>= 1)
+  int k = 10;  ///< number of classes wanted (>= 1)
   /// Time and cancellation, as for find_paths (taut/budget.hpp); the memory cap of HA* and
   /// HTheta* is max_states, RHCF's is its graph.
   Budget budget;

@@ -69,8 +69,8 @@ void InputFile::read(uint64_t at, void* dst, size_t n) const {
   while (done < n) {
     const ssize_t r = ::pread(fd_, out + done, n - done, off_t(at + done));
     if (r < 0 && errno == EINTR) continue;
-    if (r < 0) throw InputError(path_, 0, std::string("error while reading file: ") +
-                                              std::strerror(errno));
+    if (r < 0)
+      throw InputError(path_, 0, std::string("error while reading file: ") + std::strerror(errno));
     if (r == 0)
       throw InputError(path_, 0,
                        "truncated at byte " + std::to_string(at + done) +
@@ -90,11 +90,11 @@ std::string InputFile::read_all() const {
   try {
     out.resize(size_t(size_));
   } catch (const std::bad_alloc&) {
-    throw InputError(path_, 0, "out of memory reading the file (" + std::to_string(size_) +
-                                   " bytes)");
+    throw InputError(path_, 0,
+                     "out of memory reading the file (" + std::to_string(size_) + " bytes)");
   } catch (const std::length_error&) {
-    throw InputError(path_, 0, "out of memory reading the file (" + std::to_string(size_) +
-                                   " bytes)");
+    throw InputError(path_, 0,
+                     "out of memory reading the file (" + std::to_string(size_) + " bytes)");
   }
   read(0, out.data(), out.size());
   return out;

@@ -241,9 +241,9 @@ void check_json_depth(std::string_view text, const std::string& name, int max_de
       in_string = true;
     } else if (c == '[' || c == '{') {
       if (++depth > max_depth)
-        throw InputError(name, line,
-                         "malformed JSON: nested deeper than " + std::to_string(max_depth) +
-                             " levels");
+        throw InputError(
+            name, line,
+            "malformed JSON: nested deeper than " + std::to_string(max_depth) + " levels");
     } else if (c == ']' || c == '}') {
       --depth;  // unbalanced brackets are the parser's to report
     }

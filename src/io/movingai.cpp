@@ -1,11 +1,11 @@
 // movingai.cpp: reading and writing MovingAI maps and scenario files.
 #include "taut/io/movingai.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <algorithm>
 
 #include "taut/errors.hpp"
 #include "taut/query.hpp"
@@ -86,9 +86,9 @@ int dimension(LineReader& lines, std::string_view key, const std::string& name) 
   const bool digits = !v.empty() && v.find_first_not_of("0123456789", v[0] == '-') == v.npos &&
                       v.size() > size_t(v[0] == '-');
   if (!parse_int(v, value) && digits)  // too many digits for any integer type
-    throw InputError(name, lines.number(),
-                     std::string(key) + " " + printable(v) + " is outside 1.." +
-                         std::to_string(Grid::kMaxSide));
+    throw InputError(
+        name, lines.number(),
+        std::string(key) + " " + printable(v) + " is outside 1.." + std::to_string(Grid::kMaxSide));
   if (!parse_int(v, value))
     throw InputError(name, lines.number(),
                      std::string(key) + " must be a whole number, found '" + printable(v) + "'");

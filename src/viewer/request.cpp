@@ -56,13 +56,12 @@ Cell parse_end(std::string_view text, const std::string& what, const Grid& grid)
   return c;
 }
 
-
 }  // namespace
 
 PathsRequest parse_paths_request(const Params& params, const Grid& grid, const ServeLimits& lim) {
   static const std::vector<std::string_view> known = {
-      "start",        "goal",  "k",         "search", "max_turn", "max_length_ratio",
-      "min_obstacle", "avoid", "time_limit", "smooth", "clearance", "min_turn_radius",
+      "start",         "goal",  "k",          "search", "max_turn",  "max_length_ratio",
+      "min_obstacle",  "avoid", "time_limit", "smooth", "clearance", "min_turn_radius",
       "sample_spacing"};
   std::map<std::string_view, std::string_view> one;
   std::vector<std::string_view> avoid;
@@ -100,7 +99,8 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
       throw BadRequest("k must be at most " + std::to_string(lim.max_k) +
                        " (the server's --max-k), found " + std::to_string(v));
   }
-  if (const auto* s = get("search")) q.search = contract([&] { return query::parse_search(*s, "search"); });
+  if (const auto* s = get("search"))
+    q.search = contract([&] { return query::parse_search(*s, "search"); });
   if (const auto* t = get("max_turn")) {
     const double v = parse_number(*t, "max_turn");
     q.constraints.max_turn_deg = contract([&] { return query::check_max_turn(v, "max_turn"); });
@@ -112,7 +112,8 @@ PathsRequest parse_paths_request(const Params& params, const Grid& grid, const S
   }
   if (const auto* m = get("min_obstacle")) {
     const double v = parse_number(*m, "min_obstacle");
-    q.min_obstacle_cells = contract([&] { return query::min_obstacle_cells(v, 1, "min_obstacle"); });
+    q.min_obstacle_cells =
+        contract([&] { return query::min_obstacle_cells(v, 1, "min_obstacle"); });
   }
   if (avoid.size() > lim.max_avoid)
     throw BadRequest("at most " + std::to_string(lim.max_avoid) + " avoid rectangles, found " +

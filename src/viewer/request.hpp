@@ -21,8 +21,7 @@ struct BadRequest : std::runtime_error {
 };
 
 /// A whole number in [lo, hi], nothing else in the text.
-long long parse_integer(std::string_view text, long long lo, long long hi,
-                        const std::string& what);
+long long parse_integer(std::string_view text, long long lo, long long hi, const std::string& what);
 /// A finite number, nothing else in the text.
 double parse_number(std::string_view text, const std::string& what);
 /// "X,Y", as the messages name a cell.

@@ -24,9 +24,9 @@
 namespace taut::viewer {
 
 // The answer JSON and SVG writers of io/, as taut paths writes them.
-using io::AnswerInfo;
 using io::answer_to_json;
 using io::answer_to_svg;
+using io::AnswerInfo;
 using io::format_json;
 using io::Json;
 using io::SvgOptions;
@@ -380,8 +380,7 @@ Reply ViewerServer::handle(std::string_view path, const Params& params) const {
         return error_reply(
             400, std::string(path) + " takes no parameters, found '" + params.front().first + "'");
       const auto v = impl_->current();
-      return json_reply(200,
-                        *(path == "/api/map" ? v->map_body : impl_->graph_body(*v)).plain);
+      return json_reply(200, *(path == "/api/map" ? v->map_body : impl_->graph_body(*v)).plain);
     }
     if (path == "/api/update") return impl_->update(params);
     const auto& assets = embedded_assets();

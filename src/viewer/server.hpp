@@ -19,26 +19,26 @@ namespace taut::viewer {
 /// @brief The caps that keep one client from exhausting the server (docs/viewer.md, "Safety
 /// limits").
 struct ServeLimits {
-  int max_k = 1000;                      ///< largest k a request may ask for
-  double max_time_limit_ms = 5000;       ///< per-request search budget: the default and the cap
+  int max_k = 1000;                 ///< largest k a request may ask for
+  double max_time_limit_ms = 5000;  ///< per-request search budget: the default and the cap
   /// Per-request memory budget of the search in MiB (Budget::max_memory_mb, as
   /// QueryStats::memory_bytes counts it): with 8 workers at most 2 GiB beyond the graph.
   size_t max_memory_mb = 256;
-  size_t max_avoid = 64;                 ///< avoid rectangles per request
-  size_t max_request_bytes = 4096;       ///< request body cap (the API takes none)
-  size_t max_graph_edges = 200'000;      ///< edges listed by /api/graph (evenly sampled beyond)
-  int threads = 8;                       ///< worker threads: searches run at the same time
-  int io_timeout_s = 5;                  ///< writing an answer: this plus 1 s per MiB
-  size_t max_queue = 32;                 ///< searches waiting for a worker (503 beyond)
-  size_t max_connections = 256;          ///< open connections (the most idle one is closed)
-  int request_timeout_ms = 5000;         ///< a whole request must arrive within this
-  int idle_timeout_ms = 1000;            ///< a connection without a request is closed after this
+  size_t max_avoid = 64;             ///< avoid rectangles per request
+  size_t max_request_bytes = 4096;   ///< request body cap (the API takes none)
+  size_t max_graph_edges = 200'000;  ///< edges listed by /api/graph (evenly sampled beyond)
+  int threads = 8;                   ///< worker threads: searches run at the same time
+  int io_timeout_s = 5;              ///< writing an answer: this plus 1 s per MiB
+  size_t max_queue = 32;             ///< searches waiting for a worker (503 beyond)
+  size_t max_connections = 256;      ///< open connections (the most idle one is closed)
+  int request_timeout_ms = 5000;     ///< a whole request must arrive within this
+  int idle_timeout_ms = 1000;        ///< a connection without a request is closed after this
   /// A search running longer than this is a long one; while requests wait for a worker, at
   /// most threads - reserved_workers long searches run (the youngest beyond gets 503), so short
   /// ones find a worker within this time.
   int long_search_ms = 25;
-  int reserved_workers = -1;  ///< -1: threads / 4
-  int stop_grace_ms = 500;    ///< stop(): time left to send the cancelled searches' 503s
+  int reserved_workers = -1;     ///< -1: threads / 4
+  int stop_grace_ms = 500;       ///< stop(): time left to send the cancelled searches' 503s
   size_t max_edit_cells = 4096;  ///< cells one /api/update may change (0: edits refused)
 };
 
@@ -92,11 +92,11 @@ class ViewerServer {
   struct Stats {
     size_t connections = 0, queued = 0, running = 0;  ///< now
     size_t accepted = 0, requests = 0, searches = 0;
-    size_t abandoned = 0;    ///< searches cancelled because their client went away
-    size_t busy = 0;         ///< long searches cut with 503 to keep workers for short ones
-    size_t queue_full = 0;   ///< requests refused with 503: the queue was full
-    size_t evicted = 0;      ///< connections closed to make room for a new one
-    size_t timed_out = 0;    ///< connections closed: request, idle or write deadline
+    size_t abandoned = 0;   ///< searches cancelled because their client went away
+    size_t busy = 0;        ///< long searches cut with 503 to keep workers for short ones
+    size_t queue_full = 0;  ///< requests refused with 503: the queue was full
+    size_t evicted = 0;     ///< connections closed to make room for a new one
+    size_t timed_out = 0;   ///< connections closed: request, idle or write deadline
   };
   Stats stats() const;
 

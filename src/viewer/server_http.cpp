@@ -112,14 +112,15 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
   bool too_long = false;
   if (!next_line(limits.max_request_line, line, too_long)) {
     if (too_long)
-      return fail(414, "request line too long (at most " +
-                           std::to_string(limits.max_request_line) + " bytes)");
+      return fail(414, "request line too long (at most " + std::to_string(limits.max_request_line) +
+                           " bytes)");
     return {};
   }
   // METHOD SP target SP HTTP/1.x
   const size_t sp1 = line.find(' ');
   const size_t sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
-  if (sp1 == 0 || sp2 == std::string_view::npos || line.find(' ', sp2 + 1) != std::string_view::npos)
+  if (sp1 == 0 || sp2 == std::string_view::npos ||
+      line.find(' ', sp2 + 1) != std::string_view::npos)
     return fail(400, "malformed HTTP request line");
   const std::string_view method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1),
                          version = line.substr(sp2 + 1);
@@ -144,8 +145,8 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
   while (true) {
     if (!next_line(limits.max_header_line, line, too_long)) {
       if (too_long)
-        return fail(431, "header line too long (at most " +
-                             std::to_string(limits.max_header_line) + " bytes)");
+        return fail(431, "header line too long (at most " + std::to_string(limits.max_header_line) +
+                             " bytes)");
       if (buffer.size() - start > limits.max_request_line + limits.max_header_bytes + 2)
         return fail(431, "request headers too large");
       return {};
@@ -156,15 +157,14 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
       return fail(431, "request headers too large (at most " +
                            std::to_string(limits.max_header_bytes) + " bytes)");
     if (out.headers.size() >= limits.max_headers)
-      return fail(431, "too many request headers (at most " + std::to_string(limits.max_headers) +
-                           ")");
+      return fail(431,
+                  "too many request headers (at most " + std::to_string(limits.max_headers) + ")");
     if (line.front() == ' ' || line.front() == '\t')
       return fail(400, "malformed header: folded lines are not accepted");
     const size_t colon = line.find(':');
     if (colon == std::string_view::npos || colon == 0) return fail(400, "malformed header line");
     for (size_t i = 0; i < colon; ++i)
-      if (!is_tchar(static_cast<unsigned char>(line[i])))
-        return fail(400, "malformed header name");
+      if (!is_tchar(static_cast<unsigned char>(line[i]))) return fail(400, "malformed header name");
     const std::string_view value = trim(line.substr(colon + 1));
     for (const char c : value) {
       const auto u = static_cast<unsigned char>(c);
@@ -179,8 +179,8 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
         return fail(400, "malformed Content-Length");
       out.body_length = std::stoull(std::string(value));
       if (out.body_length > limits.max_body)
-        return fail(413, "request body too large (at most " + std::to_string(limits.max_body) +
-                             " bytes)");
+        return fail(
+            413, "request body too large (at most " + std::to_string(limits.max_body) + " bytes)");
     } else if (name == "transfer-encoding") {
       return fail(501, "Transfer-Encoding is not accepted (the API takes no body)");
     } else if (name == "host") {
@@ -192,7 +192,8 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
     out.headers.emplace_back(std::move(name), std::string(value));
   }
   if (out.minor == 1 && !has_host) return fail(400, "an HTTP/1.1 request needs a Host header");
-  out.keep_alive = out.minor == 1 ? !list_has(connection, "close") : list_has(connection, "keep-alive");
+  out.keep_alive =
+      out.minor == 1 ? !list_has(connection, "close") : list_has(connection, "keep-alive");
   if (buffer.size() - pos < out.body_length) return {};
   HttpParse p;
   p.state = HttpParse::State::complete;
@@ -278,26 +279,40 @@ bool valid_utf8(std::string_view s) {
 
 std::string_view reason_phrase(int status) {
   switch (status) {
-    case 200: return "OK";
-    case 400: return "Bad Request";
-    case 403: return "Forbidden";
-    case 404: return "Not Found";
-    case 405: return "Method Not Allowed";
-    case 408: return "Request Timeout";
-    case 413: return "Content Too Large";
-    case 414: return "URI Too Long";
-    case 431: return "Request Header Fields Too Large";
-    case 500: return "Internal Server Error";
-    case 501: return "Not Implemented";
-    case 503: return "Service Unavailable";
-    case 505: return "HTTP Version Not Supported";
-    default: return "Unknown";
+    case 200:
+      return "OK";
+    case 400:
+      return "Bad Request";
+    case 403:
+      return "Forbidden";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 408:
+      return "Request Timeout";
+    case 413:
+      return "Content Too Large";
+    case 414:
+      return "URI Too Long";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 500:
+      return "Internal Server Error";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    case 505:
+      return "HTTP Version Not Supported";
+    default:
+      return "Unknown";
   }
 }
 
 std::string HttpResponse::head() const {
-  std::string h = "HTTP/1.1 " + std::to_string(status) + " " + std::string(reason_phrase(status)) +
-                  "\r\n";
+  std::string h =
+      "HTTP/1.1 " + std::to_string(status) + " " + std::string(reason_phrase(status)) + "\r\n";
   for (const auto& [k, v] : headers) h += k + ": " + v + "\r\n";
   if (send_length) h += "Content-Length: " + std::to_string(body_view().size()) + "\r\n";
   h += close ? "Connection: close\r\n" : "Connection: keep-alive\r\n";

@@ -54,9 +54,9 @@ HttpParse parse_http_request(std::string_view buffer, const HttpLimits& limits, 
 
 /// @brief A request target split and percent-decoded ('+' is a space in the query).
 struct DecodedTarget {
-  bool ok = false;       ///< false: a bad escape, or too many parameters (`error` says which)
-  std::string error;     ///< when !ok
-  std::string path;      ///< decoded; may hold any bytes (check valid_utf8)
+  bool ok = false;        ///< false: a bad escape, or too many parameters (`error` says which)
+  std::string error;      ///< when !ok
+  std::string path;       ///< decoded; may hold any bytes (check valid_utf8)
   bool path_utf8 = true;  ///< the decoded path is valid UTF-8
   std::vector<std::pair<std::string, std::string>> params;  ///< in order, repeated keys kept
 };
@@ -75,9 +75,9 @@ struct HttpResponse {
   int status = 200;
   std::vector<std::pair<std::string, std::string>> headers;  ///< besides Content-Length
   std::shared_ptr<const std::string> body;                   ///< may be null: no body
-  bool send_body = true;      ///< false for HEAD: the head says the length, no body follows
-  bool send_length = true;    ///< false: no Content-Length (HEAD of a search, never run)
-  bool close = false;         ///< close the connection after this response
+  bool send_body = true;    ///< false for HEAD: the head says the length, no body follows
+  bool send_length = true;  ///< false: no Content-Length (HEAD of a search, never run)
+  bool close = false;       ///< close the connection after this response
 
   std::string_view body_view() const { return body ? std::string_view(*body) : std::string_view(); }
   /// The status line and headers, ending in the empty line.

@@ -57,12 +57,12 @@ struct Conn {
   int fd = -1;
   uint64_t id = 0;
   enum class State { reading, busy, writing, closing } state = State::reading;
-  std::string in;                  // bytes of the next request(s), at most HttpLimits::max_buffer
-  size_t scanned = 0;              // bytes of `in` looked at for the end of the headers
+  std::string in;      // bytes of the next request(s), at most HttpLimits::max_buffer
+  size_t scanned = 0;  // bytes of `in` looked at for the end of the headers
   size_t line_start = 0, lines = 0;
-  bool head_done = false;          // the empty line ending the headers is in `in`
-  Clock::time_point since;         // accepted, or the last answer written
-  Clock::time_point first_byte;    // of the request being read (valid when !in.empty())
+  bool head_done = false;        // the empty line ending the headers is in `in`
+  Clock::time_point since;       // accepted, or the last answer written
+  Clock::time_point first_byte;  // of the request being read (valid when !in.empty())
   Clock::time_point write_deadline, close_deadline;
   std::string out_head;
   Body out_body;

@@ -55,8 +55,9 @@ void ViewerServer::Impl::worker() {
         const auto why = CancelReason(job->reason.load());
         if (why == CancelReason::busy) {
           job->response = error_response(
-              503, "server busy: the longest searches are cut so that short ones are answered; "
-                   "try again, or ask for less (a smaller k, a time_limit)");
+              503,
+              "server busy: the longest searches are cut so that short ones are answered; "
+              "try again, or ask for less (a smaller k, a time_limit)");
           job->response.headers.emplace_back("Retry-After", "1");
         } else {
           job->response = error_response(503, "the server is stopping");
@@ -176,9 +177,8 @@ void ViewerServer::Impl::serve_loop() {
       }
       if (!job) {
         counters.queue_full++;
-        HttpResponse r = error_response(
-            503, "server busy: " + std::to_string(limits.max_queue) +
-                     " searches are waiting already; try again");
+        HttpResponse r = error_response(503, "server busy: " + std::to_string(limits.max_queue) +
+                                                 " searches are waiting already; try again");
         r.headers.emplace_back("Retry-After", "1");
         r.close = !req.keep_alive;
         start_write(c, std::move(r));
@@ -348,10 +348,11 @@ void ViewerServer::Impl::serve_loop() {
         if (!(re & (POLLIN | POLLRDHUP | POLLHUP | POLLERR))) continue;
         bool gone = false;
         for (int reads = 0; reads < 4; ++reads) {
-          const size_t room = c.state == Conn::State::closing
-                                  ? sizeof buf
-                                  : std::min(sizeof buf, http.max_buffer() + 1 - std::min(
-                                                             c.in.size(), http.max_buffer()));
+          const size_t room =
+              c.state == Conn::State::closing
+                  ? sizeof buf
+                  : std::min(sizeof buf,
+                             http.max_buffer() + 1 - std::min(c.in.size(), http.max_buffer()));
           if (room == 0) break;
           const ssize_t r = ::recv(c.fd, buf, room, 0);
           if (r == 0 || (r < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
@@ -410,8 +411,7 @@ void ViewerServer::Impl::serve_loop() {
           close_conn(c.id);
           continue;
         }
-        const size_t total =
-            c.out_head.size() + (c.out_body ? c.out_body->size() : 0);
+        const size_t total = c.out_head.size() + (c.out_body ? c.out_body->size() : 0);
         if (c.out_pos < total) continue;
         c.out_head.clear();
         c.out_body.reset();
@@ -463,9 +463,8 @@ void ViewerServer::Impl::serve_loop() {
     for (const uint64_t id : too_slow) {
       counters.timed_out++;
       Conn& c = conns.at(id);
-      HttpResponse r = error_response(
-          408, "the request did not arrive within " + std::to_string(limits.request_timeout_ms) +
-                   " ms");
+      HttpResponse r = error_response(408, "the request did not arrive within " +
+                                               std::to_string(limits.request_timeout_ms) + " ms");
       r.close = true;
       c.in.clear();
       start_write(c, std::move(r));

@@ -15,7 +15,7 @@ inline constexpr uint64_t kMaxAnswerFileBytes = uint64_t{64} << 20;    ///< 64 M
 inline constexpr uint64_t kMaxYamlFileBytes = uint64_t{1} << 20;       ///< 1 MiB
 inline constexpr uint64_t kMaxImageFileBytes = uint64_t{1} << 30;      ///< 1 GiB
 /// Any other file read whole (the map cap is derived from the map's header, movingai.hpp).
-inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;      ///< 1 GiB
+inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;  ///< 1 GiB
 
 /// @brief An input file opened for reading: a regular file (symbolic links followed), its size
 /// known. Throws InputError naming the file: "cannot open file", "is a directory, not a file",

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "taut/grid.hpp"
+#include "taut/homotopy.hpp"
 #include "taut/path.hpp"
 #include "taut/search.hpp"
-#include "taut/homotopy.hpp"
 #include "taut/world_frame.hpp"
 
 namespace taut::io {
