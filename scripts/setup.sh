@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # setup.sh: installs the Debian packages taut needs, only those that are missing.
 set -euo pipefail
-PKGS=(cmake ninja-build g++ clang libgtest-dev libgmock-dev googletest libbenchmark-dev
+PKGS=(cmake ninja-build g++ clang clang-format-14 libgtest-dev libgmock-dev googletest libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspng-dev
       pybind11-dev python3-dev python3-pytest python3-numpy libcpp-httplib-dev zlib1g-dev pkg-config
       libxxhash-dev
