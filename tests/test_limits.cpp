@@ -1,7 +1,6 @@
 // test_limits.cpp: the budgets of a query hold. The cap on partial paths bounds what the search
 // stores (and so its memory), and a time limit stops it within a bounded number of steps once
-// it has passed. Never asserted: how much was found, or how fast the machine is (one bound in
-// milliseconds remains, for the heuristic, which has no counter to assert on).
+// it has passed. Never asserted: how much was found, or how fast the machine is.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -121,27 +120,43 @@ TEST(Limits, TimeLimitHolds) {
 
 // On a big dense graph the exact heuristic (a backward search over every directed edge) can take
 // longer than a short limit: it once took 126 ms here (76 thousand nodes, 2.9 million edges)
-// against a limit of 5 ms, and allocating its values once overran it too. The limit covers it.
+// against a limit of 5 ms, and allocating its values once overran it too. The limit covers it:
+// with a limit of a nanosecond, passed before the search first reads the clock, the backward
+// search stops within 32 polls (one queue entry each, settling at most an out-degree of edges),
+// where the whole heuristic settles far more. With a length bound the heuristic runs whole in
+// the connection of start and goal; without, it advances during the search. Counted in settled
+// edges, not milliseconds.
 TEST(Limits, TimeLimitCoversTheHeuristic) {
   Grid grid = test::random_grid(512, 512, 0.1, 7);
   grid.set_blocked(0, 0, false);
   grid.set_blocked(511, 511, false);
   const TangentGraph g = TangentGraph::build(grid);
-  for (SearchKind kind : {SearchKind::best, SearchKind::paper}) {
-    QueryOptions o;
-    o.k = 100'000'000;
-    o.search = kind;
-    o.budget.time_limit_ms = 5;
-    const auto t0 = std::chrono::steady_clock::now();
-    const QueryResult r = find_paths(g, {0, 0}, {511, 511}, o);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ASSERT_TRUE(r.reachable);
-    EXPECT_EQ(r.status, Status::time_limit) << to_string(kind);
-    EXPECT_LE(ms, o.budget.time_limit_ms + (kSanitized ? 1000 : 100))
-        << to_string(kind) << ": connect " << r.stats.connect_ms << " ms, search "
-        << r.stats.search_ms << " ms";
-  }
+  const uint64_t bound = 33 * uint64_t(max_out_degree(g));
+  QueryOptions whole;
+  whole.k = 1;
+  whole.constraints.max_length_ratio = 1.5;
+  const QueryResult full = find_paths(g, {0, 0}, {511, 511}, whole);
+  ASSERT_TRUE(full.reachable);
+  EXPECT_GT(full.stats.heuristic_steps, 100 * bound) << "the whole heuristic is not long here";
+  for (SearchKind kind : {SearchKind::best, SearchKind::paper})
+    for (const double ratio : {0.0, 1.5}) {
+      if (kind == SearchKind::paper && ratio == 0) continue;  // no heuristic
+      QueryOptions o;
+      o.k = 100'000'000;
+      o.search = kind;
+      o.constraints.max_length_ratio = ratio;
+      o.unlimited_k = ratio > 0;
+      o.budget.time_limit_ms = 1e-6;
+      const QueryResult r = find_paths(g, {0, 0}, {511, 511}, o);
+      const std::string what = std::string(to_string(kind)) + " ratio " + std::to_string(ratio);
+      EXPECT_EQ(r.status, Status::time_limit) << what;
+      EXPECT_LE(r.stats.heuristic_steps, bound) << what;
+      RecordProperty(
+          "heuristic_steps_" + std::string(to_string(kind)) + (ratio > 0 ? "_bounded" : ""),
+          int(r.stats.heuristic_steps));
+    }
+  RecordProperty("heuristic_steps_whole", int(full.stats.heuristic_steps));
+  RecordProperty("heuristic_steps_bound", int(bound));
 }
 
 }  // namespace
