@@ -79,7 +79,8 @@ void check_end(const Grid& grid, Cell c, std::string_view what) {
 
 int check_k(long long k, std::string_view name) {
   if (k < 1) fail(name, " must be at least 1, found " + std::to_string(k));
-  if (k > INT32_MAX) fail(name, " must be at most " + std::to_string(INT32_MAX));
+  if (k > INT32_MAX)
+    fail(name, " must be at most " + std::to_string(INT32_MAX) + ", found " + std::to_string(k));
   return int(k);
 }
 

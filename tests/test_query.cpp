@@ -84,6 +84,8 @@ TEST(Query, RangesAndTheirMessages) {
   EXPECT_EQ(query::check_k(1, "-k"), 1);
   EXPECT_EQ(message_of([] { query::check_k(0, "-k"); }), "-k must be at least 1, found 0");
   EXPECT_EQ(message_of([] { query::check_k(-4, "k"); }), "k must be at least 1, found -4");
+  EXPECT_EQ(message_of([] { query::check_k(1LL << 40, "k"); }),
+            "k must be at most 2147483647, found 1099511627776");
 
   EXPECT_EQ(query::check_time_limit(0, "--time-limit"), 0);
   EXPECT_EQ(query::check_time_limit(5.5, "--time-limit"), 5.5);
