@@ -35,7 +35,8 @@ enum class Status {
 };
 std::string_view to_string(Status s);
 std::string_view to_string(SearchKind s);
-/// Parses "best" or "paper"; throws std::invalid_argument otherwise.
+/// Parses "best" or "paper" (taut/query.hpp's parse_search); throws std::invalid_argument
+/// otherwise.
 SearchKind parse_search_kind(std::string_view s);
 
 /// @brief A cell rectangle no segment may touch (inclusive cell bounds).
@@ -128,10 +129,11 @@ class Workspace {
   ~Workspace();
   Workspace(Workspace&&) noexcept;
   Workspace& operator=(Workspace&&) noexcept;
-  struct Impl;
-  Impl& impl() { return *impl_; }
+  struct Impl;  ///< private to the search (src/search/)
 
  private:
+  friend QueryResult find_paths(const TangentGraph&, Cell, Cell, const QueryOptions&,
+                                Workspace&);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "search/search_impl.hpp"
+#include "taut/query.hpp"
 
 namespace taut {
 
@@ -29,9 +30,7 @@ std::string_view to_string(SearchKind s) {
   return s == SearchKind::best ? "best" : "paper";
 }
 SearchKind parse_search_kind(std::string_view s) {
-  if (s == "best") return SearchKind::best;
-  if (s == "paper") return SearchKind::paper;
-  throw std::invalid_argument("unknown search '" + std::string(s) + "' (expected best or paper)");
+  return query::parse_search(s, "search");
 }
 
 double polyline_length(const std::vector<Point>& points) {
@@ -134,30 +133,7 @@ void Search::run() {
 
 QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
                        const QueryOptions& options, Workspace& workspace) {
-  const Grid& grid = graph.grid();
-  for (const auto& [c, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
-    std::string where = "(";
-    where += std::to_string(c.x);
-    where += ',';
-    where += std::to_string(c.y);
-    where += ')';
-    if (!grid.in_bounds(c))
-      throw std::invalid_argument(std::string(what) + " " + where + " is outside the " +
-                                  std::to_string(grid.width()) + "x" +
-                                  std::to_string(grid.height()) + " map");
-    if (grid.blocked(c))
-      throw std::invalid_argument(std::string(what) + " " + where + " is blocked");
-  }
-  if (options.unlimited_k && options.constraints.max_length_ratio <= 0)
-    throw std::invalid_argument("asking for all classes needs a length bound (max_length_ratio)");
-  if (!options.unlimited_k && options.k < 1)
-    throw std::invalid_argument("k must be at least 1, got " + std::to_string(options.k));
-  if (options.constraints.max_length_ratio > 0 && options.constraints.max_length_ratio < 1)
-    throw std::invalid_argument("max_length_ratio must be at least 1");
-  for (const AvoidRect& r : options.constraints.avoid)
-    if (r.x0 > r.x1 || r.y0 > r.y1)
-      throw std::invalid_argument("avoid rectangle has x0 > x1 or y0 > y1");
-
+  query::validate(graph.grid(), start, goal, options);
   // The heuristic's search tells its batches by the top bit of an edge id (search/heuristic.cpp):
   // 2^31 directed edges (some 60 GB of graph) are beyond it.
   if (graph.edge_count() * 2 >= detail::kBatch)
@@ -181,7 +157,7 @@ QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
     result.stats.connect_ms = ms_since(t0);
     return result;
   }
-  detail::Search search(graph, start, goal, options, workspace.impl(), result);
+  detail::Search search(graph, start, goal, options, *workspace.impl_, result);
   search.connect();
   result.stats.connect_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
