@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -93,6 +94,15 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
 
 }  // namespace
 
+// What an update changed in the edge arrays of the graph it made, against the graph it was
+// updated from: the slots in `ranges` and `singles` and every slot at or beyond the
+// parent's edge_slots(). Everything else is equal, slot for slot, unused slots included.
+struct UpdateDelta {
+  std::shared_ptr<const char> parent;  // the parent's version_
+  std::vector<std::pair<EdgeId, EdgeId>> ranges;  // [a, b), in any order, may overlap
+  std::vector<EdgeId> singles;                    // single slots, in any order
+};
+
 // Assembles the updated graph; a friend of TangentGraph and of the classes of its geometry.
 class GraphUpdater {
  public:
@@ -104,6 +114,10 @@ class GraphUpdater {
   static void patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
                              const std::vector<std::pair<Cell, bool>>& changes);
   static std::string geometry_difference(const TangentGraph& a, const TangentGraph& b);
+  // The first inconsistency of a graph's layout (lists in their slots and disjoint, the node
+  // lookup, every reverse and successor range inside the right list), or "".
+  static std::string layout_difference(const TangentGraph& g);
+  static void sync_edges(TangentGraph& g, const TangentGraph& old);
 };
 
 void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
@@ -156,6 +170,45 @@ std::string GraphUpdater::geometry_difference(const TangentGraph& a, const Tange
   return {};
 }
 
+// Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
+// updated from old, only the slots the later of the two changed are copied (its delta).
+void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
+  const UpdateDelta* d = nullptr;
+  if (g.version_ && g.delta_ && g.delta_->parent == old.version_)
+    d = g.delta_.get();  // g is old with d's slots changed
+  else if (g.version_ && old.delta_ && old.delta_->parent == g.version_)
+    d = old.delta_.get();  // old is g with d's slots changed
+  if (!d) {
+    g.targets_ = old.targets_;
+    g.lengths_ = old.lengths_;
+    g.succ_ = old.succ_;
+    g.reverse_ = old.reverse_;
+    return;
+  }
+  const size_t m = old.targets_.size(), had = std::min(g.targets_.size(), m);
+  g.targets_.resize(m);
+  g.lengths_.resize(m);
+  g.succ_.resize(2 * m);
+  g.reverse_.resize(m);
+  const auto copy = [&](size_t a, size_t b) {
+    std::copy(old.targets_.begin() + a, old.targets_.begin() + b, g.targets_.begin() + a);
+    std::copy(old.lengths_.begin() + a, old.lengths_.begin() + b, g.lengths_.begin() + a);
+    std::copy(old.succ_.begin() + 2 * a, old.succ_.begin() + 2 * b, g.succ_.begin() + 2 * a);
+    std::copy(old.reverse_.begin() + a, old.reverse_.begin() + b, g.reverse_.begin() + a);
+  };
+  for (const auto& [a, b] : d->ranges)
+    if (a < had) copy(a, std::min<size_t>(b, had));
+  for (const EdgeId e : d->singles)
+    if (e < had) {
+      g.targets_[e] = old.targets_[e];
+      g.lengths_[e] = old.lengths_[e];
+      g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{e}];
+      g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{e} + 1];
+      g.reverse_[e] = old.reverse_[e];
+    }
+  if (had < m) copy(had, m);  // slots the parent did not have
+}
+
 TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                                const std::vector<std::pair<Cell, bool>>& changes,
                                UpdateStats& stats, TangentGraph* spare) {
@@ -163,66 +216,139 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   stats.changed_cells = changes.size();
   stats.areas = areas.size();
   TangentGraph g;
-  if (spare) {  // its memory, for arrays of about the same sizes (no fresh pages)
+  if (spare) {  // its memory (no fresh pages) and, when it is old's parent or child, its data
     g = std::move(*spare);
     *spare = TangentGraph();
   }
+  sync_edges(g, old);
   patch_geometry(g, old, grid, changes);
+  g.version_ = std::make_shared<const char>();
+  g.nodes_ = old.nodes_;
+  g.offsets_ = old.offsets_;
+  g.ends_ = old.ends_;
+  if (old.slot_end_.empty())
+    g.slot_end_ = old.ends_;
+  else
+    g.slot_end_ = old.slot_end_;
   const auto in_area = [&](int vx, int vy) {
     for (const Area& a : areas)
       if (a.has_vertex(vx, vy)) return true;
     return false;
   };
+  // Slots written (the new delta): the changed lists' and single ones.
+  auto delta = std::make_shared<UpdateDelta>();
+  delta->parent = old.version_;
+  std::vector<std::pair<EdgeId, EdgeId>>& written = delta->ranges;
+  std::vector<EdgeId>& written_single = delta->singles;
 
-  // ---- nodes: the old corners away from the areas, and the corners at the areas now ----
-  std::vector<Node> fresh;  // corners at the areas, row-major
+  // ---- nodes: ids are kept. An old corner at an area that is no longer the same corner leaves
+  // a hole, a new corner at an area fills one (or is appended), the last nodes move into the
+  // holes left over. ----
+  const size_t n0 = old.nodes_.size();
+  std::vector<NodeId> to_new(n0, kNone);  // per old node
+  std::vector<NodeId> holes;
+  for (const Area& a : areas) {
+    // The old nodes at the area: few, found by the old lookup.
+    for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
+      for (int vx = a.x0; vx <= a.x1 + 1; ++vx) {
+        const int64_t u = old.node_at(vx, vy);
+        if (u < 0) continue;
+        if (grid.is_convex_corner(vx, vy) &&
+            corner_quadrant(grid, vx, vy) == old.nodes_[size_t(u)].quadrant)
+          continue;  // kept, with its id
+        holes.push_back(NodeId(u));
+      }
+  }
+  std::sort(holes.begin(), holes.end());
+  holes.erase(std::unique(holes.begin(), holes.end()), holes.end());
+  for (size_t u = 0; u < n0; ++u) to_new[u] = NodeId(u);
+  for (const NodeId h : holes) to_new[h] = kNone;
+  // The corners at the areas that are new: into the holes (lowest first), then appended.
+  size_t next_hole = 0;
+  size_t n = n0;
+  std::vector<uint8_t> is_new(n0, 0);  // per id: a corner the old graph did not have
   for (const Area& a : areas)
     for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
-      for (int vx = a.x0; vx <= a.x1 + 1; ++vx)
-        if (grid.is_convex_corner(vx, vy)) fresh.push_back({vx, vy, corner_quadrant(grid, vx, vy)});
-  std::sort(fresh.begin(), fresh.end(),
-            [](const Node& a, const Node& b) { return a.vy != b.vy ? a.vy < b.vy : a.vx < b.vx; });
-  const size_t n0 = old.nodes_.size();
-  std::vector<NodeId> to_new(n0, kNone);
-  std::vector<NodeId> to_old;    // per new node, or kNone
-  std::vector<uint8_t> at_area;  // per new node: one of the fresh corners
-  g.nodes_.clear();
-  g.nodes_.reserve(n0 + fresh.size());
-  to_old.reserve(n0 + fresh.size());
-  at_area.reserve(n0 + fresh.size());
-  {
-    size_t f = 0;
-    const auto flush_fresh_before = [&](const Node* limit) {
-      while (f < fresh.size() && (!limit || fresh[f].vy < limit->vy ||
-                                  (fresh[f].vy == limit->vy && fresh[f].vx < limit->vx))) {
-        g.nodes_.push_back(fresh[f++]);
-        to_old.push_back(kNone);
-        at_area.push_back(1);
+      for (int vx = a.x0; vx <= a.x1 + 1; ++vx) {
+        if (!grid.is_convex_corner(vx, vy)) continue;
+        const int64_t u = old.node_at(vx, vy);
+        if (u >= 0 && to_new[size_t(u)] != kNone) continue;  // a kept corner
+        const Node node{vx, vy, corner_quadrant(grid, vx, vy)};
+        NodeId id;
+        if (next_hole < holes.size()) {
+          id = holes[next_hole++];
+          g.nodes_[id] = node;
+          g.ends_[id] = g.offsets_[id];  // the slot of the corner it replaces, empty
+        } else {
+          id = NodeId(n++);
+          g.nodes_.push_back(node);
+          g.offsets_.insert(g.offsets_.end() - 1, g.offsets_.back());
+          g.ends_.push_back(g.offsets_.back());
+          g.slot_end_.push_back(g.offsets_.back());  // no slot
+          is_new.push_back(0);
+        }
+        is_new[id] = 1;
       }
+  // Holes left over: the last nodes move in (their slots with them), the tail is dropped.
+  std::vector<std::pair<NodeId, NodeId>> moved;  // (old id, new id)
+  {
+    std::vector<uint8_t> hole(n, 0);
+    for (size_t i = next_hole; i < holes.size(); ++i) hole[holes[i]] = 1;
+    for (size_t i = next_hole; i < holes.size(); ++i) {
+      const NodeId h = holes[i];
+      while (n > 0 && hole[n - 1]) --n;
+      if (h >= n) break;
+      const NodeId last = NodeId(n - 1);
+      g.nodes_[h] = g.nodes_[last];
+      g.offsets_[h] = g.offsets_[last];
+      g.ends_[h] = g.ends_[last];
+      g.slot_end_[h] = g.slot_end_[last];
+      hole[h] = 0;
+      if (is_new[last]) {  // a new corner in an earlier hole: it has no edges yet
+        is_new[h] = 1;
+        is_new[last] = 0;
+      } else {  // `last` < n0: nodes are appended only when no hole is left
+        to_new[last] = h;
+        moved.push_back({last, h});
+      }
+      --n;
+    }
+    const EdgeId slots = g.offsets_.back();
+    g.nodes_.resize(n);
+    g.offsets_.resize(n);
+    g.offsets_.push_back(slots);
+    g.ends_.resize(n);
+    g.slot_end_.resize(n);
+  }
+  std::vector<NodeId> to_old(n, kNone);  // per new node
+  for (size_t u = 0; u < n0; ++u)
+    if (to_new[u] != kNone) to_old[to_new[u]] = NodeId(u);
+  std::vector<uint8_t> at_area(n, 0);  // per new node: a corner at an area (scanned in full)
+  for (NodeId u = 0; u < n; ++u) at_area[u] = in_area(g.nodes_[u].vx, g.nodes_[u].vy);
+  // The node lookup, rank (row-major) to id: the old one without the holes, renamed, with the
+  // new corners merged in by position.
+  {
+    std::vector<NodeId> added_ids;
+    for (NodeId u = 0; u < n; ++u)
+      if (u < is_new.size() && is_new[u]) added_ids.push_back(u);
+    const auto row_major = [&](NodeId a, NodeId b) {
+      const Node &na = g.nodes_[a], &nb = g.nodes_[b];
+      return na.vy != nb.vy ? na.vy < nb.vy : na.vx < nb.vx;
     };
-    for (size_t u = 0; u < n0; ++u) {
-      const Node& nu = old.nodes_[u];
-      if (in_area(nu.vx, nu.vy)) continue;
-      flush_fresh_before(&nu);
-      to_new[u] = NodeId(g.nodes_.size());
-      g.nodes_.push_back(nu);
-      to_old.push_back(NodeId(u));
-      at_area.push_back(0);
+    std::sort(added_ids.begin(), added_ids.end(), row_major);
+    std::vector<NodeId> ranks;
+    ranks.reserve(n);
+    size_t a = 0;
+    for (size_t r = 0; r < n0; ++r) {
+      const NodeId id = to_new[old.rank_node_.empty() ? r : old.rank_node_[r]];
+      if (id == kNone) continue;
+      while (a < added_ids.size() && row_major(added_ids[a], id)) ranks.push_back(added_ids[a++]);
+      ranks.push_back(id);
     }
-    flush_fresh_before(nullptr);
+    while (a < added_ids.size()) ranks.push_back(added_ids[a++]);
+    if (ranks.size() != n) throw std::logic_error("graph update: the node lookup lost a node");
+    g.rank_node_ = std::move(ranks);
   }
-  // Old corners at the areas that are still the same corner keep their old list for comparison.
-  for (size_t u = 0; u < n0; ++u) {
-    const Node& nu = old.nodes_[u];
-    if (to_new[u] != kNone || !in_area(nu.vx, nu.vy)) continue;
-    const int64_t v = g.node_at(nu.vx, nu.vy);
-    if (v >= 0 && g.nodes_[size_t(v)].quadrant == nu.quadrant) {
-      to_new[u] = NodeId(v);
-      to_old[size_t(v)] = NodeId(u);
-    }
-  }
-  const size_t n = g.nodes_.size();
-
   // ---- edge changes: (a, b) pairs of new ids, both directions ----
   std::vector<std::pair<NodeId, NodeId>> removed, added;
   std::vector<uint8_t> touched(n, 0);  // a list that may have changed
@@ -259,7 +385,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     if (nu == kNone || at_area[nu]) continue;
     const Point pu = old.nodes_[u].point();
     const AngleLess order{-old.nodes_[u].quadrant.dir()};
-    const EdgeId b0 = old.offsets_[u], b1 = old.offsets_[u + 1];
+    const EdgeId b0 = old.offsets_[u], b1 = old.ends_[u];
     const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
       EdgeId lo = b0, hi = b1;
       while (lo < hi) {
@@ -406,7 +532,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     ids.clear();
     size_t x = 0;
     if (ou != kNone && !at_area[u])
-      for (EdgeId e = old.offsets_[ou]; e < old.offsets_[ou + 1]; ++e) {
+      for (EdgeId e = old.offsets_[ou]; e < old.ends_[ou]; ++e) {
         const NodeId v = to_new[old.targets_[e]];
         if (v == kNone || at_area[v]) continue;
         if (rb != re && std::binary_search(rb, re, std::pair{u, v})) continue;
@@ -415,7 +541,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
     while (x < extra.size()) ids.push_back(extra[x++]);
     bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
-                old.offsets_[ou + 1] - old.offsets_[ou] == ids.size();
+                old.ends_[ou] - old.offsets_[ou] == ids.size();
     for (size_t i = 0; same && i < ids.size(); ++i)
       same = to_new[old.targets_[old.offsets_[ou] + i]] == ids[i];
     if (same) continue;
@@ -425,89 +551,73 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     ++stats.changed_lists;
   }
 
-  // ---- the arrays: unchanged lists copied (ids mapped, successor ranges and reverses shifted
-  // by their list's move), changed ones written and their edges' ranges derived ----
-  g.offsets_.assign(n + 1, 0);
-  for (NodeId u = 0; u < n; ++u) {
-    const uint64_t deg = changed(u)
-                             ? uint64_t{lists[list_of[u]].second - lists[list_of[u]].first}
-                             : uint64_t{old.offsets_[to_old[u] + 1] - old.offsets_[to_old[u]]};
-    const uint64_t end = uint64_t{g.offsets_[u]} + deg;
-    if (end > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, end, 0, true);
-    g.offsets_[u + 1] = EdgeId(end);
-  }
-  const size_t m = g.offsets_[n];
-  g.targets_.resize(m);
-  g.lengths_.resize(m);
-  g.succ_.resize(2 * m);
-  g.reverse_.resize(m);
-  // How far node v's list moved (new start minus old start), for unchanged lists.
-  std::vector<int64_t> shift(n, 0);
-  for (NodeId v = 0; v < n; ++v)
-    if (!changed(v)) shift[v] = int64_t{g.offsets_[v]} - int64_t{old.offsets_[to_old[v]]};
-  // Per old node, what the copy of an edge to it needs, in one place (one load per edge).
-  struct Move {
-    NodeId id;
-    uint32_t changed;
-    int64_t shift;
+  // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, at
+  // the end of the arrays), the edges into them given their reverses and successor ranges;
+  // everything else stays where it is ----
+  const auto grow = [&](size_t m) {
+    g.targets_.resize(m);
+    g.lengths_.resize(m);
+    g.succ_.resize(2 * m);
+    g.reverse_.resize(m);
   };
-  std::vector<Move> moves(n0, Move{kNone, 1, 0});
-  for (NodeId v = 0; v < n; ++v)
-    if (to_old[v] != kNone) moves[to_old[v]] = {v, uint32_t(changed(v)), shift[v]};
   for (NodeId u = 0; u < n; ++u) {
-    EdgeId e = g.offsets_[u];
-    if (changed(u)) {
-      const Point pu = g.nodes_[u].point();
-      for (uint32_t i = lists[list_of[u]].first; i < lists[list_of[u]].second; ++i) {
-        const NodeId v = flat[i];
-        g.targets_[e] = v;
-        const Point d = g.nodes_[v].point() - pu;
-        g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
-        ++e;
-      }
-      continue;
+    if (!changed(u)) continue;
+    const uint32_t b = lists[list_of[u]].first, len = lists[list_of[u]].second - b;
+    if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) {  // a new slot at the end, with room
+      const uint64_t at = g.targets_.size(), cap = uint64_t{len} + len / 8 + 4;
+      if (at + cap > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, at + cap, 0, true);
+      grow(size_t(at + cap));
+      g.offsets_[u] = EdgeId(at);
+      g.slot_end_[u] = EdgeId(at + cap);
     }
-    const NodeId ou = to_old[u];
-    std::copy(old.lengths_.begin() + old.offsets_[ou], old.lengths_.begin() + old.offsets_[ou + 1],
-              g.lengths_.begin() + e);
-    for (EdgeId oe = old.offsets_[ou]; oe < old.offsets_[ou + 1]; ++oe, ++e) {
-      const Move& mv = moves[old.targets_[oe]];
-      g.targets_[e] = mv.id;
-      if (mv.changed) continue;  // set from v's side below
-      const int64_t s = mv.shift;
-      g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{oe}]} + s);
-      g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{oe} + 1]} + s);
-      g.reverse_[e] = EdgeId(int64_t{old.reverse_[oe]} + s);
+    EdgeId e = g.offsets_[u];
+    g.ends_[u] = e + len;
+    written.push_back({e, e + len});
+    const Point pu = g.nodes_[u].point();
+    for (uint32_t i = b; i < b + len; ++i, ++e) {
+      const NodeId v = flat[i];
+      g.targets_[e] = v;
+      const Point d = g.nodes_[v].point() - pu;
+      g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
     }
   }
+  g.offsets_[n] = EdgeId(g.targets_.size());
+  // Edges of unchanged lists to a node that moved to another id: their targets.
+  for (const auto& [from, to] : moved)
+    for (EdgeId oe = old.offsets_[from]; oe < old.ends_[from]; ++oe) {
+      const NodeId w = to_new[old.targets_[oe]];
+      if (w == kNone || changed(w)) continue;
+      const EdgeId r = old.reverse_[oe];  // w's list did not change or move
+      g.targets_[r] = to;
+      written_single.push_back(r);
+    }
   // Every edge at a changed list, both directions: its reverse found in the other end's list
   // (an unchanged one: through the old edge, found by id in v's old list; else by the lists'
-  // angular order), and the range of one into an unchanged list moved from the old graph.
+  // angular order), and the range of one into an unchanged list taken from the old graph.
   std::vector<std::pair<NodeId, EdgeId>> old_edges;  // v's old list: (new id of target, edge)
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
     const Point pv = g.nodes_[v].point();
     old_edges.clear();
     if (to_old[v] != kNone)
-      for (EdgeId oe = old.offsets_[to_old[v]]; oe < old.offsets_[to_old[v] + 1]; ++oe)
-        if (moves[old.targets_[oe]].id != kNone)
-          old_edges.push_back({moves[old.targets_[oe]].id, oe});
+      for (EdgeId oe = old.offsets_[to_old[v]]; oe < old.ends_[to_old[v]]; ++oe)
+        if (to_new[old.targets_[oe]] != kNone) old_edges.push_back({to_new[old.targets_[oe]], oe});
     std::sort(old_edges.begin(), old_edges.end());
-    for (EdgeId e = g.offsets_[v]; e < g.offsets_[v + 1]; ++e) {
+    for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
       if (changed(u) && u < v) continue;  // done from u's list
       const Point pu = g.nodes_[u].point(), d = pv - pu;
       EdgeId lo = 0;
+      const auto it =
+          std::lower_bound(old_edges.begin(), old_edges.end(), std::pair{u, EdgeId{0}});
       if (!changed(u)) {
-        // u's list is the old one moved, so v -> u was an edge of the old graph.
-        const auto it =
-            std::lower_bound(old_edges.begin(), old_edges.end(), std::pair{u, EdgeId{0}});
+        // u's list is the old one in its old slot, so v -> u was an edge of the old graph.
         if (it == old_edges.end() || it->first != u)
           throw std::logic_error("graph update: an unchanged list gained an edge");
-        lo = EdgeId(int64_t{old.reverse_[it->second]} + shift[u]);
+        lo = old.reverse_[it->second];
       } else {
         const AngleLess order{-g.nodes_[u].quadrant.dir()};
-        EdgeId hi = g.offsets_[u + 1];
+        EdgeId hi = g.ends_[u];
         lo = g.offsets_[u];
         while (lo < hi) {
           const EdgeId mid = lo + (hi - lo) / 2;
@@ -517,16 +627,17 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
             hi = mid;
         }
       }
-      if (lo >= g.offsets_[u + 1] || g.targets_[lo] != v)
+      if (lo >= g.ends_[u] || g.targets_[lo] != v)
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
       if (!changed(u)) {
-        // u's list is the old one moved: v -> u was an edge, its range in that list is moved.
-        // (Into a changed u, the sweep below sets it.)
-        const EdgeId r = old.reverse_[EdgeId(int64_t{lo} - shift[u])];
-        g.succ_[2 * size_t{e}] = EdgeId(int64_t{old.succ_[2 * size_t{r}]} + shift[u]);
-        g.succ_[2 * size_t{e} + 1] = EdgeId(int64_t{old.succ_[2 * size_t{r} + 1]} + shift[u]);
+        // Into an unchanged list: the old edge's range, in the same slots. (Into a changed u,
+        // the sweep below sets it.) The successor range of lo, into v's list, is set below.
+        const EdgeId oe = it->second;
+        g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{oe}];
+        g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
+        written_single.push_back(lo);
       }
     }
   }
@@ -542,7 +653,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const Node& nv = g.nodes_[v];
     const Point pv = nv.point();
     const AngleLess order{-nv.quadrant.dir()};
-    const EdgeId b0 = g.offsets_[v], b1 = g.offsets_[v + 1];
+    const EdgeId b0 = g.offsets_[v], b1 = g.ends_[v];
     EdgeId mid = b0;
     while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
     const auto taut = [&](Point from, EdgeId w) {
@@ -565,6 +676,18 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.succ_[2 * size_t{into} + 1] = mid;
     }
   }
+  // ---- what the graph now is ----
+  size_t live = 0;
+  for (NodeId u = 0; u < n; ++u) live += g.ends_[u] - g.offsets_[u];
+  g.live_edges_ = live;
+  g.compact_ = false;
+  stats.slots = g.targets_.size();
+  // Unused slots beyond a quarter of the edges: the compact layout again (a full pass, so rare).
+  if (g.targets_.size() > live + live / 4 + 64) {
+    ++stats.compactions;
+    return g.compacted();
+  }
+  g.delta_ = std::move(delta);
   return g;
 }
 
@@ -629,7 +752,56 @@ TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> block
   return GraphUpdater::run(graph, grid, changes, s, spare);
 }
 
-std::string graph_difference(const TangentGraph& a, const TangentGraph& b) {
+std::string GraphUpdater::layout_difference(const TangentGraph& g) {
+  const size_t n = g.nodes_.size(), slots = g.targets_.size();
+  if (g.offsets_.size() != n + 1 || g.ends_.size() != n || g.lengths_.size() != slots ||
+      g.succ_.size() != 2 * slots || g.reverse_.size() != slots ||
+      (!g.slot_end_.empty() && g.slot_end_.size() != n) ||
+      (!g.rank_node_.empty() && g.rank_node_.size() != n))
+    return "the layout's arrays have inconsistent sizes";
+  if (g.compact_ && (!g.rank_node_.empty() || g.live_edges_ != slots || g.offsets_[n] != slots))
+    return "a compact graph with unused slots or renumbered nodes";
+  std::vector<uint8_t> used(slots, 0);
+  size_t live = 0;
+  for (NodeId u = 0; u < n; ++u) {
+    const std::string at = "node " + std::to_string(u);
+    const EdgeId b = g.offsets_[u], e = g.ends_[u];
+    const EdgeId cap = g.slot_end_.empty() ? e : g.slot_end_[u];
+    if (b > e || e > cap || cap > slots) return at + ": its list lies outside its slot";
+    if (g.compact_ && e != g.offsets_[u + 1]) return at + ": a gap in a compact layout";
+    if (g.node_at(g.nodes_[u].vx, g.nodes_[u].vy) != int64_t{u})
+      return at + ": the node lookup does not find it";
+    live += e - b;
+    for (EdgeId x = b; x < e; ++x) {
+      if (used[x]) return at + ": its list overlaps another";
+      used[x] = 1;
+    }
+  }
+  if (live != g.live_edges_) return "the live edge count is wrong";
+  for (NodeId u = 0; u < n; ++u)
+    for (EdgeId x = g.offsets_[u]; x < g.ends_[u]; ++x) {
+      const NodeId v = g.targets_[x];
+      const std::string at = "node " + std::to_string(u) + ", edge " + std::to_string(x);
+      if (v >= n || v == u) return at + ": a bad target";
+      const EdgeId r = g.reverse_[x], sb = g.succ_[2 * size_t{x}], se = g.succ_[2 * size_t{x} + 1];
+      if (r < g.offsets_[v] || r >= g.ends_[v] || g.reverse_[r] != x || g.targets_[r] != u)
+        return at + ": its reverse is wrong";
+      if (sb > se || sb < g.offsets_[v] || se > g.ends_[v])
+        return at + ": its successor range lies outside the target's list";
+    }
+  return {};
+}
+
+std::string graph_difference(const TangentGraph& a_in, const TangentGraph& b_in) {
+  // Canonically: each graph's layout checked, then both in the compact layout compared.
+  for (const TangentGraph* g : {&a_in, &b_in})
+    if (std::string layout = GraphUpdater::layout_difference(*g); !layout.empty())
+      return layout;
+  TangentGraph ca, cb;
+  if (!a_in.compact()) ca = a_in.compacted();
+  if (!b_in.compact()) cb = b_in.compacted();
+  const TangentGraph& a = a_in.compact() ? a_in : ca;
+  const TangentGraph& b = b_in.compact() ? b_in : cb;
   if (std::string geometry = GraphUpdater::geometry_difference(a, b); !geometry.empty())
     return geometry;
   if (a.node_count() != b.node_count())

@@ -53,15 +53,76 @@ int64_t TangentGraph::node_at(int vx, int vy) const {
   if (vx < 0 || vy < 0 || vx > grid_.width() || vy > grid_.height()) return -1;
   const BitPlane& corners = scanner_.corners();
   if (!corners.get(vx, vy)) return -1;
-  // Nodes are in row-major order, so a node's id is its rank among the corner bits.
+  // In the compact layout a node's id is its rank among the corner bits.
+  const uint32_t rank = corner_rank(vx, vy);
+  return rank_node_.empty() ? int64_t{rank} : int64_t{rank_node_[rank]};
+}
+
+uint32_t TangentGraph::corner_rank(int vx, int vy) const {
+  const BitPlane& corners = scanner_.corners();
   const int b = vx + 1;
   const size_t w = static_cast<size_t>(vy + 1) * corners.stride() + size_t(b >> 6);
   const uint64_t below = (uint64_t{1} << (b & 63)) - 1;
-  return int64_t{word_prefix_[w]} + std::popcount(corners.row_words(-1)[w] & below);
+  return word_prefix_[w] + uint32_t(std::popcount(corners.row_words(-1)[w] & below));
+}
+
+void TangentGraph::set_compact() {
+  ends_.assign(offsets_.begin() + 1, offsets_.end());
+  slot_end_.clear();
+  rank_node_.clear();
+  live_edges_ = targets_.size();
+  compact_ = true;
+  delta_.reset();
+}
+
+TangentGraph TangentGraph::compacted() const {
+  if (compact_) return *this;
+  TangentGraph g;
+  g.grid_ = grid_;
+  g.los_ = los_;
+  g.scanner_ = scanner_;
+  g.regions_ = regions_;
+  g.word_prefix_ = word_prefix_;
+  g.version_ = std::make_shared<const char>();
+  const size_t n = nodes_.size();
+  // The compact order: nodes by rank, each list where the one before ends.
+  std::vector<NodeId> order(n), rank(n);
+  for (size_t r = 0; r < n; ++r) order[r] = rank_node_.empty() ? NodeId(r) : rank_node_[r];
+  for (size_t r = 0; r < n; ++r) rank[order[r]] = NodeId(r);
+  g.nodes_.resize(n);
+  g.offsets_.assign(n + 1, 0);
+  for (size_t r = 0; r < n; ++r) {
+    g.nodes_[r] = nodes_[order[r]];
+    g.offsets_[r + 1] = g.offsets_[r] + (ends_[order[r]] - offsets_[order[r]]);
+  }
+  const size_t m = g.offsets_[n];
+  // Where each live slot goes.
+  std::vector<EdgeId> to(targets_.size(), 0);
+  for (size_t r = 0; r < n; ++r)
+    for (EdgeId e = offsets_[order[r]], c = g.offsets_[r]; e < ends_[order[r]]; ++e, ++c) to[e] = c;
+  g.targets_.resize(m);
+  g.lengths_.resize(m);
+  g.succ_.resize(2 * m);
+  g.reverse_.resize(m);
+  for (size_t r = 0; r < n; ++r)
+    for (EdgeId e = offsets_[order[r]]; e < ends_[order[r]]; ++e) {
+      const EdgeId c = to[e];
+      const NodeId v = targets_[e];
+      g.targets_[c] = rank[v];
+      g.lengths_[c] = lengths_[e];
+      g.reverse_[c] = to[reverse_[e]];
+      // A successor range lies in v's list, its ends from v's first edge to v's end.
+      const EdgeId base = g.offsets_[rank[v]];
+      g.succ_[2 * size_t{c}] = base + (succ_[2 * size_t{e}] - offsets_[v]);
+      g.succ_[2 * size_t{c} + 1] = base + (succ_[2 * size_t{e} + 1] - offsets_[v]);
+    }
+  g.set_compact();
+  return g;
 }
 
 void TangentGraph::init_geometry(const Grid& grid) {
   grid_ = grid;
+  version_ = std::make_shared<const char>();
   los_ = LineOfSight(grid_);
   scanner_ = VisibilityScanner(grid_, los_);
   regions_ = Regions(grid_);
@@ -84,7 +145,7 @@ std::pair<EdgeId, EdgeId> TangentGraph::taut_range(Point from, NodeId v) const {
   const Node& nv = nodes_[v];
   const Point pv = nv.point(), a = from - pv;
   const AngleLess order{-nv.quadrant.dir()};
-  const EdgeId b0 = offsets_[v], b1 = offsets_[v + 1];
+  const EdgeId b0 = offsets_[v], b1 = ends_[v];
   // First out-edge in the second half of the angular order.
   EdgeId mid = b0;
   {
@@ -238,6 +299,7 @@ TangentGraph TangentGraph::assemble_saved(const Grid& grid, std::vector<Node> no
     g.reverse_ = std::move(reverse);
   else
     g.derive_reverse();
+  g.set_compact();
   return g;
 }
 
@@ -287,6 +349,7 @@ void TangentGraph::derive_reverse() {
 
 void TangentGraph::finish(unsigned threads, bool paired) {
   const size_t n = nodes_.size(), m = targets_.size();
+  set_compact();
   lengths_.resize(m);
   succ_.resize(2 * m);
   // With `paired`, where each edge lands when its list is sorted goes to succ_[0, m) until the

@@ -154,10 +154,17 @@ TEST(GraphUpdate, RandomSequencesEqualAFreshBuild) {
     const int w = 4 + int(rng() % 30), h = 4 + int(rng() % 24);
     const double density = 0.05 + 0.05 * double(rng() % 7);
     TangentGraph g = TangentGraph::build(test::random_grid(w, h, density, seed));
+    // Every other seed makes each result in the memory of the graph before the one it is
+    // updated from (the replanning loop's spare: its slots are copied from the graph updated
+    // from where that one changed them).
+    const bool with_spare = seed % 2 == 0;
+    TangentGraph spare;
     std::vector<Cell> blocked, freed;
     for (int step = 0; step < 40; ++step) {
       random_change(g.grid(), rng, blocked, freed);
-      g = update_graph(g, blocked, freed);
+      TangentGraph next = update_graph(g, blocked, freed, nullptr, with_spare ? &spare : nullptr);
+      if (with_spare) spare = std::move(g);
+      g = std::move(next);
       expect_equal(g, g.grid(), "seed " + std::to_string(seed) + " step " + std::to_string(step));
       if (HasFatalFailure()) return;
     }
@@ -186,6 +193,62 @@ TEST(GraphUpdate, RealMapBlocksAppearAndVanish) {
   // To the original map by diffing.
   const TangentGraph restored = update_graph(g, base.grid());
   EXPECT_TRUE(graph_difference(restored, base).empty());
+}
+
+TEST(GraphUpdate, SpareFromTheSameOriginEqualsAFreshBuild) {
+  // The benchmark's loop: every update from one graph, each made in the memory of the result
+  // before (a graph updated from the same one): the spare's changed slots are copied back.
+  const TangentGraph base = TangentGraph::build(load("Berlin_1_256"));
+  std::mt19937 rng(7);
+  TangentGraph spare;
+  for (int step = 0; step < 10; ++step) {
+    const int side = std::array{1, 3, 8, 20, 40}[size_t(step % 5)];
+    const int x0 = int(rng() % unsigned(256 - side)), y0 = int(rng() % unsigned(256 - side));
+    std::vector<Cell> blocked, freed;
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = x0; x < x0 + side; ++x)
+        (base.grid().blocked(x, y) ? freed : blocked).push_back({x, y});
+    UpdateStats stats;
+    TangentGraph next = update_graph(base, blocked, freed, &stats, &spare);
+    EXPECT_FALSE(next.compact());
+    EXPECT_GE(next.edge_slots(), 2 * next.edge_count());
+    expect_equal(next, next.grid(), "step " + std::to_string(step));
+    if (HasFatalFailure()) return;
+    spare = std::move(next);
+  }
+}
+
+TEST(GraphUpdate, CompactedIsTheFreshBuildAndTheFileIsTheSame) {
+  // Long sequences leave unused slots and renumbered nodes; compacted() (the graph file's
+  // layout) is the fresh build array for array, whatever the update's layout.
+  const Grid grid = test::random_grid(40, 30, 0.15, 11);
+  TangentGraph g = TangentGraph::build(grid);
+  std::mt19937 rng(3);
+  std::vector<Cell> blocked, freed;
+  size_t compactions = 0;
+  for (int step = 0; step < 60; ++step) {
+    random_change(g.grid(), rng, blocked, freed);
+    UpdateStats stats;
+    g = update_graph(g, blocked, freed, &stats);
+    compactions += stats.compactions;
+    const TangentGraph fresh = TangentGraph::build(g.grid(), {1});
+    const TangentGraph c = g.compacted();
+    ASSERT_TRUE(c.compact());
+    ASSERT_EQ(c.node_count(), fresh.node_count());
+    for (NodeId u = 0; u < c.node_count(); ++u) ASSERT_EQ(c.node(u), fresh.node(u));
+    ASSERT_TRUE(std::equal(c.offsets().begin(), c.offsets().end(), fresh.offsets().begin(),
+                           fresh.offsets().end()));
+    ASSERT_TRUE(std::equal(c.targets().begin(), c.targets().end(), fresh.targets().begin(),
+                           fresh.targets().end()));
+    ASSERT_TRUE(std::equal(c.successor_ranges().begin(), c.successor_ranges().end(),
+                           fresh.successor_ranges().begin(), fresh.successor_ranges().end()));
+    ASSERT_TRUE(std::equal(c.reverses().begin(), c.reverses().end(), fresh.reverses().begin(),
+                           fresh.reverses().end()));
+    // Every node is found where it is, by its corner.
+    for (NodeId u = 0; u < g.node_count(); ++u)
+      ASSERT_EQ(g.node_at(g.node(u).vx, g.node(u).vy), int64_t{u});
+  }
+  EXPECT_GT(compactions, 0u);
 }
 
 TEST(GraphUpdate, DiffMaps) {

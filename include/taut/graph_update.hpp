@@ -26,6 +26,8 @@ struct UpdateStats {
   size_t cone_scans = 0;       ///< (corner, area) pairs scanned toward an area with freed cells
   size_t checked_edges = 0;    ///< old edges through an area, re-checked or dropped
   size_t changed_lists = 0;    ///< adjacency lists that differ from the old graph's
+  size_t slots = 0;            ///< the result's edge_slots() (unused ones included)
+  size_t compactions = 0;      ///< 1 when the result was put into the compact layout
 };
 
 /// The graph of `graph.grid()` with the cells in `blocked` blocked and those in `freed` free.

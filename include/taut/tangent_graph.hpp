@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,8 @@ namespace taut {
 
 using NodeId = uint32_t;
 using EdgeId = uint32_t;  ///< Index of a directed edge in the CSR arrays.
+
+struct UpdateDelta;  // what an update changed (graph_update.cpp)
 
 /// @brief A tangent-graph node: a convex corner at grid vertex (vx, vy).
 struct Node {
@@ -100,19 +103,31 @@ class TangentGraph {
 
   size_t node_count() const { return nodes_.size(); }
   /// Number of unordered edges.
-  size_t edge_count() const { return targets_.size() / 2; }
+  size_t edge_count() const { return live_edges_ / 2; }
+  /// Bound on the directed edge ids (the size of an array indexed by them). It is
+  /// 2 * edge_count() in the compact layout; a graph made by update_graph may have unused slots.
+  size_t edge_slots() const { return targets_.size(); }
+  /// The compact layout, which every build and the graph file have: node ids are the corners'
+  /// row-major ranks and each list starts where the one before ends. A graph made by
+  /// update_graph keeps the ids of what did not change instead (docs/dynamic.md): a new corner
+  /// takes a free id, a list that grows may move to the end of the edge arrays.
+  bool compact() const { return compact_; }
+  /// This graph in the compact layout (itself when it has it): the same nodes, lists, successor
+  /// ranges and reverses, renumbered; equal to a fresh build of its map, array for array.
+  TangentGraph compacted() const;
   const Node& node(NodeId id) const { return nodes_[id]; }
   std::span<const Node> nodes() const { return nodes_; }
   /// Node at grid vertex (vx, vy), or -1.
   int64_t node_at(int vx, int vy) const;
 
-  /// Directed out-edges of u: ids first_edge(u) .. first_edge(u + 1) - 1, sorted by angle.
+  /// Directed out-edges of u: ids first_edge(u) .. end_edge(u) - 1, sorted by angle (in the
+  /// compact layout end_edge(u) == first_edge(u + 1)).
   EdgeId first_edge(NodeId u) const { return offsets_[u]; }
-  EdgeId end_edge(NodeId u) const { return offsets_[u + 1]; }
+  EdgeId end_edge(NodeId u) const { return ends_[u]; }
   NodeId target(EdgeId e) const { return targets_[e]; }
   double length(EdgeId e) const { return lengths_[e]; }
   std::span<const NodeId> neighbours(NodeId u) const {
-    return {targets_.data() + offsets_[u], targets_.data() + offsets_[u + 1]};
+    return {targets_.data() + offsets_[u], targets_.data() + ends_[u]};
   }
   /// Taut successors of directed edge e = (u -> v): the out-edges of v with ids in
   /// [succ_begin(e), succ_end(e)), every one w with u -> v -> w a taut turn.
@@ -126,7 +141,8 @@ class TangentGraph {
   /// tangent segment to v, such as a query's start).
   std::pair<EdgeId, EdgeId> taut_range(Point from, NodeId v) const;
 
-  /// Raw arrays, for the graph file writer.
+  /// Raw arrays, for the graph file writer: the file's layout when compact() (offsets() then
+  /// has node_count() + 1 entries, the last edge_slots()); otherwise use compacted().
   std::span<const EdgeId> offsets() const { return offsets_; }
   std::span<const NodeId> targets() const { return targets_; }
   std::span<const EdgeId> successor_ranges() const { return succ_; }
@@ -139,9 +155,13 @@ class TangentGraph {
   void init_geometry(const Grid& grid);
   // Derives the node lookup (word_prefix_) from the scanner's corner plane.
   void index_corners();
+  // The row-major rank of the corner at grid vertex (vx, vy), which must be one.
+  uint32_t corner_rank(int vx, int vy) const;
   // Sorts the lists, derives lengths, successor ranges and reverses (with `paired`, reverse_
   // already holds each edge's reverse before the sort, as the builder made them).
   void finish(unsigned threads, bool paired = false);
+  // Sets what the compact layout implies: ends_ from offsets_, every slot live, the ids ranks.
+  void set_compact();
   // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
   void derive_reverse();
   // Moves saved arrays in after checking every size, index and range (from_parts, from_saved);
@@ -164,6 +184,18 @@ class TangentGraph {
   LargeVector<EdgeId> succ_;
   LargeVector<EdgeId> reverse_;
   std::vector<uint32_t> word_prefix_;  // corners before each word of the corner plane
+  // The layout an update leaves (docs/dynamic.md). ends_[u] ends u's list (offsets_[u + 1] in
+  // the compact layout); slot_end_[u] ends the slot it may grow into (empty: ends_);
+  // rank_node_[r] is the node of the r-th corner in row-major order (empty: the identity).
+  std::vector<EdgeId> ends_;
+  std::vector<EdgeId> slot_end_;
+  std::vector<NodeId> rank_node_;
+  size_t live_edges_ = 0;  // directed edges in the lists
+  bool compact_ = true;
+  // Which graph this is and what an update changed, so that an update made in the memory of a
+  // spare copies only what differs (graph_update.cpp). Shared by copies, which are equal.
+  std::shared_ptr<const char> version_;
+  std::shared_ptr<const UpdateDelta> delta_;
 };
 
 /// The convex corners of a grid in row-major vertex order (the node order of every builder).

@@ -83,6 +83,8 @@ uint64_t fnv1a64(std::string_view bytes, uint64_t h) {
 }
 
 std::string encode_graph(const TangentGraph& graph) {
+  // The file has the compact layout (node ids are ranks); an updated graph is renumbered.
+  if (!graph.compact()) return encode_graph(graph.compacted());
   const Grid& grid = graph.grid();
   const size_t n = graph.node_count();
   const size_t d = graph.targets().size();
@@ -243,7 +245,10 @@ TangentGraph decode_graph(std::string_view b, const Grid& grid, const std::strin
   });
 }
 
-std::string compare_graphs(const TangentGraph& a, const TangentGraph& b) {
+std::string compare_graphs(const TangentGraph& a_in, const TangentGraph& b_in) {
+  if (!a_in.compact() || !b_in.compact())  // compared in the compact layout, as saved
+    return compare_graphs(a_in.compacted(), b_in.compacted());
+  const TangentGraph &a = a_in, &b = b_in;
   if (a.node_count() != b.node_count())
     return std::to_string(a.node_count()) + " nodes, the fresh build has " +
            std::to_string(b.node_count());

@@ -63,7 +63,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   exact = false;
   BoundScratch& sc = ws_.bound;
   RadixHeap& open = ws_.bound_open;
-  sc.reset(g_.edge_count() * 2);
+  sc.reset(g_.edge_slots());
   open.clear();
   ++res_.stats.simple_bounds;
   const PartialPath& pp = ws_.arena[id];
@@ -352,7 +352,7 @@ double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool&
   auto& states = ws_.conflict_states;
   auto& heads = ws_.conflict_heads;
   states.clear();
-  heads.reset(g_.edge_count() * 2);
+  heads.reset(g_.edge_slots());
   const PartialPath& pp = ws_.arena[id];
   const EdgeId e = pp.in_edge;
   const NodeId v = pp.vertex;

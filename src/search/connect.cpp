@@ -43,7 +43,7 @@ void Search::connect() {
   RadixHeap& pq = ws_.backward;
   pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {
-    ws_.h.reset(g_.edge_count() * 2);
+    ws_.h.reset(g_.edge_slots());
     // Seeds: every edge u -> v after which the path can finish at the goal with a taut turn.
     // The turn u -> v -> goal is taut exactly when goal -> v -> u is, so the edges v -> u are the
     // taut range at v of a path arriving from the goal (two binary searches, not a test per
