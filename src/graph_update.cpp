@@ -118,6 +118,7 @@ class GraphUpdater {
   // lookup, every reverse and successor range inside the right list), or "".
   static std::string layout_difference(const TangentGraph& g);
   static void sync_edges(TangentGraph& g, const TangentGraph& old);
+  static void reserve_edges(TangentGraph& g, size_t slots);
 };
 
 void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
@@ -170,6 +171,20 @@ std::string GraphUpdater::geometry_difference(const TangentGraph& a, const Tange
   return {};
 }
 
+// Room for `slots` edge slots and some more in g's edge arrays, so that lists moving to the end
+// seldom need new memory: a new array is a new mapping, and its pages faulted in cost far more
+// than an update (docs/dynamic.md).
+void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
+  if (g.targets_.capacity() >= slots && g.lengths_.capacity() >= slots &&
+      g.succ_.capacity() >= 2 * slots && g.reverse_.capacity() >= slots)
+    return;
+  const size_t room = slots + slots / 16 + 1024;
+  g.targets_.reserve(room);
+  g.lengths_.reserve(room);
+  g.succ_.reserve(2 * room);
+  g.reverse_.reserve(room);
+}
+
 // Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
 // updated from old, only the slots the later of the two changed are copied (its delta).
 void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
@@ -179,10 +194,11 @@ void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
   else if (g.version_ && old.delta_ && old.delta_->parent == g.version_)
     d = old.delta_.get();  // old is g with d's slots changed
   if (!d) {
-    g.targets_ = old.targets_;
-    g.lengths_ = old.lengths_;
-    g.succ_ = old.succ_;
-    g.reverse_ = old.reverse_;
+    reserve_edges(g, old.targets_.size());
+    g.targets_.assign(old.targets_.begin(), old.targets_.end());
+    g.lengths_.assign(old.lengths_.begin(), old.lengths_.end());
+    g.succ_.assign(old.succ_.begin(), old.succ_.end());
+    g.reverse_.assign(old.reverse_.begin(), old.reverse_.end());
     return;
   }
   const size_t m = old.targets_.size(), had = std::min(g.targets_.size(), m);
@@ -554,6 +570,17 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, at
   // the end of the arrays), the edges into them given their reverses and successor ranges;
   // everything else stays where it is ----
+  {
+    uint64_t more = 0;  // the slots of the lists that move
+    for (NodeId u = 0; u < n; ++u)
+      if (changed(u)) {
+        const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
+        if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) more += uint64_t{len} + len / 8 + 4;
+      }
+    if (g.targets_.size() + more > std::numeric_limits<EdgeId>::max())
+      throw GraphTooLarge(n, g.targets_.size() + more, 0, true);
+    reserve_edges(g, g.targets_.size() + size_t(more));
+  }
   const auto grow = [&](size_t m) {
     g.targets_.resize(m);
     g.lengths_.resize(m);
@@ -565,7 +592,6 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const uint32_t b = lists[list_of[u]].first, len = lists[list_of[u]].second - b;
     if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) {  // a new slot at the end, with room
       const uint64_t at = g.targets_.size(), cap = uint64_t{len} + len / 8 + 4;
-      if (at + cap > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, at + cap, 0, true);
       grow(size_t(at + cap));
       g.offsets_[u] = EdgeId(at);
       g.slot_end_[u] = EdgeId(at + cap);
@@ -594,51 +620,60 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Every edge at a changed list, both directions: its reverse found in the other end's list
   // (an unchanged one: through the old edge, found by id in v's old list; else by the lists'
   // angular order), and the range of one into an unchanged list taken from the old graph.
-  std::vector<std::pair<NodeId, EdgeId>> old_edges;  // v's old list: (new id of target, edge)
+  // An edge into an unchanged list u was an edge of the old graph, and u's list is in its old
+  // slot: v's old and new lists are both in angular order, so one walk along the old list finds
+  // each such edge's old counterpart; its reverse is read from there. Those reverses lie all
+  // over the arrays, so they are all found first and their slots fetched ahead.
+  struct Into {
+    EdgeId e, lo, oe;
+  };
+  std::vector<Into> into_unchanged;
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
     const Point pv = g.nodes_[v].point();
-    old_edges.clear();
-    if (to_old[v] != kNone)
-      for (EdgeId oe = old.offsets_[to_old[v]]; oe < old.ends_[to_old[v]]; ++oe)
-        if (to_new[old.targets_[oe]] != kNone) old_edges.push_back({to_new[old.targets_[oe]], oe});
-    std::sort(old_edges.begin(), old_edges.end());
+    into_unchanged.clear();
+    const NodeId ov = to_old[v];
+    EdgeId oe = ov != kNone ? old.offsets_[ov] : 0;
+    const EdgeId oend = ov != kNone ? old.ends_[ov] : 0;
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
-      if (changed(u) && u < v) continue;  // done from u's list
+      if (changed(u)) continue;
+      while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
+      if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
+      const EdgeId lo = old.reverse_[oe];
+      __builtin_prefetch(g.targets_.data() + lo);
+      __builtin_prefetch(g.reverse_.data() + lo, 1);
+      __builtin_prefetch(g.succ_.data() + 2 * size_t{lo}, 1);
+      into_unchanged.push_back({e, lo, oe});
+      ++oe;
+    }
+    for (const auto& [e, lo, oe] : into_unchanged) {
+      if (g.targets_[lo] != v) throw std::logic_error("graph update: an edge without its reverse");
+      g.reverse_[e] = lo;
+      g.reverse_[lo] = e;
+      // The old edge's range, in the same slots (the range of lo, into v's list, is set below).
+      g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{oe}];
+      g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
+      written_single.push_back(lo);
+    }
+    // Edges between two changed lists: the reverse by the other list's angular order.
+    for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
+      const NodeId u = g.targets_[e];
+      if (!changed(u) || u < v) continue;  // unchanged: above; u < v: done from u's list
       const Point pu = g.nodes_[u].point(), d = pv - pu;
-      EdgeId lo = 0;
-      const auto it =
-          std::lower_bound(old_edges.begin(), old_edges.end(), std::pair{u, EdgeId{0}});
-      if (!changed(u)) {
-        // u's list is the old one in its old slot, so v -> u was an edge of the old graph.
-        if (it == old_edges.end() || it->first != u)
-          throw std::logic_error("graph update: an unchanged list gained an edge");
-        lo = old.reverse_[it->second];
-      } else {
-        const AngleLess order{-g.nodes_[u].quadrant.dir()};
-        EdgeId hi = g.ends_[u];
-        lo = g.offsets_[u];
-        while (lo < hi) {
-          const EdgeId mid = lo + (hi - lo) / 2;
-          if (order.list_less(g.nodes_[g.targets_[mid]].point() - pu, d))
-            lo = mid + 1;
-          else
-            hi = mid;
-        }
+      const AngleLess order{-g.nodes_[u].quadrant.dir()};
+      EdgeId lo = g.offsets_[u], hi = g.ends_[u];
+      while (lo < hi) {
+        const EdgeId mid = lo + (hi - lo) / 2;
+        if (order.list_less(g.nodes_[g.targets_[mid]].point() - pu, d))
+          lo = mid + 1;
+        else
+          hi = mid;
       }
       if (lo >= g.ends_[u] || g.targets_[lo] != v)
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
-      if (!changed(u)) {
-        // Into an unchanged list: the old edge's range, in the same slots. (Into a changed u,
-        // the sweep below sets it.) The successor range of lo, into v's list, is set below.
-        const EdgeId oe = it->second;
-        g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{oe}];
-        g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
-        written_single.push_back(lo);
-      }
     }
   }
   // The successor ranges of the edges into each changed list v: every edge into v is the
