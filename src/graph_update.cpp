@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -90,6 +91,63 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
       }
   }
   return areas;
+}
+
+// Whether segment pq (|dx| >= |dy|) is legal in the changed map, given that it was legal before
+// and that only the cells of the rectangle [bx0, bx1] x [by0, by1] changed (so only the
+// vertices of [bx0, bx1 + 1] x [by0, by1 + 1]): the tests of LineOfSight::legal (geometry.cpp,
+// legal_shallow) restricted to those cells and vertices, as every other one has the result it
+// had before, legal.
+bool still_legal_shallow(const BitPlane& cells, const BitPlane& vertices, Point p, Point q,
+                         int bx0, int by0, int bx1, int by1) {
+  if (p.y > q.y || (p.y == q.y && p.x > q.x)) std::swap(p, q);
+  const auto vertex_blocked = [&](int64_t x, int64_t y) {  // (x, y) even
+    const int64_t vx = x / 2, vy = y / 2;
+    return vx >= bx0 && vx <= bx1 + 1 && vy >= by0 && vy <= by1 + 1 &&
+           vertices.get(int(vx), int(vy));
+  };
+  // The ends are grid vertices (corners).
+  if (vertex_blocked(p.x, p.y) || vertex_blocked(q.x, q.y)) return false;
+  const int64_t dx = q.x - p.x, dy = q.y - p.y;
+  if (dx == 0 && dy == 0) return true;
+  if (dy == 0) {  // horizontal, p.x < q.x
+    const int c0 = std::max(int(floor_div(p.x, 2)), bx0);
+    const int c1 = std::min(int(ceil_div(q.x, 2)) - 1, bx1);
+    if (p.y & 1) {
+      const int r = int((p.y - 1) / 2);
+      return r < by0 || r > by1 || c0 > c1 || !cells.any_in_row(r, c0, c1);
+    }
+    const int j = int(p.y / 2);
+    if (j < by0 || j > by1 + 1) return true;  // neither row beside line j changed
+    if (c0 <= c1)
+      for (int c = cells.find_set_in_row(j - 1, c0, c1); c <= c1;
+           c = cells.find_set_in_row(j - 1, c + 1, c1))
+        if (cells.get(c, j)) return false;
+    const int v0 = std::max(int(ceil_div(p.x, 2)), bx0);
+    const int v1 = std::min(int(floor_div(q.x, 2)), bx1 + 1);
+    return v0 > v1 || !vertices.any_in_row(j, v0, v1);
+  }
+  // General position: dy > 0, dx != 0. The rows crossed, within the rectangle's.
+  const int r0 = std::max(int(floor_div(p.y, 2)), by0);
+  const int r1 = std::min(int(ceil_div(q.y, 2)) - 1, by1);
+  for (int r = r0; r <= r1; ++r) {
+    const int64_t ylo = std::max<int64_t>(p.y, 2 * r), yhi = std::min<int64_t>(q.y, 2 * r + 2);
+    int64_t na = p.x * dy + dx * (ylo - p.y), nb = p.x * dy + dx * (yhi - p.y);
+    if (na > nb) std::swap(na, nb);
+    const int c0 = std::max(int(floor_div(na, 2 * dy)), bx0);
+    const int c1 = std::min(int(ceil_div(nb, 2 * dy)) - 1, bx1);
+    if (c0 <= c1 && cells.any_in_row(r, c0, c1)) return false;
+  }
+  // Grid vertices on the segment (the pinch rule), those with y in the rectangle's rows.
+  const int64_t g = std::gcd(dx < 0 ? -dx : dx, dy);
+  const int64_t sx = dx / g, sy = dy / g;
+  const int64_t k0 = std::max<int64_t>(1, ceil_div(2 * int64_t{by0} - p.y, sy));
+  const int64_t k1 = std::min<int64_t>(g - 1, floor_div(2 * int64_t{by1} + 2 - p.y, sy));
+  for (int64_t k = k0; k <= k1; ++k) {
+    const int64_t x = p.x + k * sx, y = p.y + k * sy;
+    if ((x & 1) == 0 && (y & 1) == 0 && vertex_blocked(x, y)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -242,6 +300,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   g.nodes_ = old.nodes_;
   g.offsets_ = old.offsets_;
   g.ends_ = old.ends_;
+  g.reach_ = old.reach_;
   if (old.slot_end_.empty())
     g.slot_end_ = old.ends_;
   else
@@ -301,6 +360,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
           g.offsets_.insert(g.offsets_.end() - 1, g.offsets_.back());
           g.ends_.push_back(g.offsets_.back());
           g.slot_end_.push_back(g.offsets_.back());  // no slot
+          g.reach_.push_back({});                     // set with its list
           is_new.push_back(0);
         }
         is_new[id] = 1;
@@ -319,6 +379,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.offsets_[h] = g.offsets_[last];
       g.ends_[h] = g.ends_[last];
       g.slot_end_[h] = g.slot_end_[last];
+      g.reach_[h] = g.reach_[last];
       hole[h] = 0;
       if (is_new[last]) {  // a new corner in an earlier hole: it has no edges yet
         is_new[h] = 1;
@@ -335,6 +396,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g.offsets_.push_back(slots);
     g.ends_.resize(n);
     g.slot_end_.resize(n);
+    g.reach_.resize(n);
   }
   std::vector<NodeId> to_old(n, kNone);  // per new node
   for (size_t u = 0; u < n0; ++u)
@@ -390,7 +452,20 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
     if (!through) return;
     ++stats.checked_edges;
-    if (through_freed || !g.los_.legal(pu, pv)) {
+    // Legal before; only the areas' cells changed, so only the tests there can fail now.
+    bool legal = !through_freed;
+    const int64_t adx = pv.x > pu.x ? pv.x - pu.x : pu.x - pv.x;
+    const int64_t ady = pv.y > pu.y ? pv.y - pu.y : pu.y - pv.y;
+    for (const Area& a : areas) {
+      if (!legal) break;
+      if (!a.touches(pu, pv)) continue;
+      legal = adx >= ady ? still_legal_shallow(g.los_.cells_, g.los_.vertices_, pu, pv, a.x0,
+                                               a.y0, a.x1, a.y1)
+                         : still_legal_shallow(g.los_.cells_t_, g.los_.vertices_t_,
+                                               {pu.y, pu.x}, {pv.y, pv.x}, a.y0, a.x0, a.y1,
+                                               a.x1);
+    }
+    if (!legal) {
       removed.push_back({nu, nv});
       removed.push_back({nv, nu});
       touched[nu] = touched[nv] = 1;
@@ -424,7 +499,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
       return lo;
     };
+    const TangentGraph::Reach& reach = old.reach_[u];
     for (const Area& a : areas) {
+      // Every edge at u lies in its box: most boxes miss the area.
+      if (reach.x0 > a.x1 + 1 || reach.x1 < a.x0 || reach.y0 > a.y1 + 1 || reach.y1 < a.y0)
+        continue;
       // u lies outside the closed rectangle, so its directions span less than 180 degrees:
       // from the corner with every other one counter-clockwise of it to the opposite extreme.
       const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
@@ -606,6 +685,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       const Point d = g.nodes_[v].point() - pu;
       g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
     }
+    g.set_reach(u);
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
   // Edges of unchanged lists to a node that moved to another id: their targets.

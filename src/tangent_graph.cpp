@@ -66,8 +66,19 @@ uint32_t TangentGraph::corner_rank(int vx, int vy) const {
   return word_prefix_[w] + uint32_t(std::popcount(corners.row_words(-1)[w] & below));
 }
 
+void TangentGraph::set_reach(NodeId u) {
+  Reach r{nodes_[u].vx, nodes_[u].vy, nodes_[u].vx, nodes_[u].vy};
+  for (EdgeId e = offsets_[u]; e < ends_[u]; ++e) {
+    const Node& v = nodes_[targets_[e]];
+    r = {std::min(r.x0, v.vx), std::min(r.y0, v.vy), std::max(r.x1, v.vx), std::max(r.y1, v.vy)};
+  }
+  reach_[u] = r;
+}
+
 void TangentGraph::set_compact() {
   ends_.assign(offsets_.begin() + 1, offsets_.end());
+  reach_.resize(nodes_.size());
+  for (NodeId u = 0; u < nodes_.size(); ++u) set_reach(u);
   slot_end_.clear();
   rank_node_.clear();
   live_edges_ = targets_.size();

@@ -188,6 +188,13 @@ class TangentGraph {
   // the compact layout); slot_end_[u] ends the slot it may grow into (empty: ends_);
   // rank_node_[r] is the node of the r-th corner in row-major order (empty: the identity).
   std::vector<EdgeId> ends_;
+  // Per node, the bounding box of it and its neighbours (grid vertices): every edge at it lies
+  // inside, so an update skips the nodes whose box misses a change.
+  struct Reach {
+    int32_t x0, y0, x1, y1;
+  };
+  std::vector<Reach> reach_;
+  void set_reach(NodeId u);
   std::vector<EdgeId> slot_end_;
   std::vector<NodeId> rank_node_;
   size_t live_edges_ = 0;  // directed edges in the lists
