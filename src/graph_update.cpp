@@ -159,6 +159,7 @@ struct UpdateDelta {
   std::shared_ptr<const char> parent;  // the parent's version_
   std::vector<std::pair<EdgeId, EdgeId>> ranges;  // [a, b), in any order, may overlap
   std::vector<EdgeId> singles;                    // single slots, in any order
+  std::vector<Cell> cells;                        // the cells that changed (the planes' bits)
 };
 
 // Assembles the updated graph; a friend of TangentGraph and of the classes of its geometry.
@@ -169,21 +170,43 @@ class GraphUpdater {
                           TangentGraph* spare);
   // The planes of the changed map: the old graph's copied (into g's memory when it has some)
   // and the bits at the changed cells and their vertices set anew.
+  // With `synced` (the delta between g and old, whose edge arrays sync_edges made equal), g's
+  // planes are made old's by setting only the bits of synced's cells.
   static void patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
-                             const std::vector<std::pair<Cell, bool>>& changes);
+                             const std::vector<std::pair<Cell, bool>>& changes,
+                             const UpdateDelta* synced);
+  // The bits of the cells in `changes` and of their vertices, in every plane, as in `grid`.
+  static void set_bits(TangentGraph& g, const Grid& grid,
+                       const std::vector<std::pair<Cell, bool>>& changes);
   static std::string geometry_difference(const TangentGraph& a, const TangentGraph& b);
   // The first inconsistency of a graph's layout (lists in their slots and disjoint, the node
   // lookup, every reverse and successor range inside the right list), or "".
   static std::string layout_difference(const TangentGraph& g);
-  static void sync_edges(TangentGraph& g, const TangentGraph& old);
+  // Returns the delta it copied by (nullptr: it copied everything).
+  static const UpdateDelta* sync_edges(TangentGraph& g, const TangentGraph& old);
   static void reserve_edges(TangentGraph& g, size_t slots);
 };
 
 void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
-                                  const std::vector<std::pair<Cell, bool>>& changes) {
+                                  const std::vector<std::pair<Cell, bool>>& changes,
+                                  const UpdateDelta* synced) {
   g.grid_ = grid;
-  g.los_ = old.los_;
-  g.scanner_ = old.scanner_;
+  if (synced) {  // g's planes differ from old's at synced's cells only: those set as old has them
+    std::vector<std::pair<Cell, bool>> back;
+    back.reserve(synced->cells.size());
+    for (const Cell c : synced->cells) back.push_back({c, !old.grid_.blocked(c)});
+    set_bits(g, old.grid_, back);
+  } else {
+    g.los_ = old.los_;
+    g.scanner_ = old.scanner_;
+  }
+  set_bits(g, grid, changes);
+  g.regions_.assign(grid);
+  g.index_corners();
+}
+
+void GraphUpdater::set_bits(TangentGraph& g, const Grid& grid,
+                            const std::vector<std::pair<Cell, bool>>& changes) {
   const int w = grid.width(), h = grid.height();
   LineOfSight& los = g.los_;
   auto& frames = g.scanner_.frames_;
@@ -206,8 +229,6 @@ void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, cons
           frames[k].corners.set(mx, my, corner);
         }
       }
-  g.regions_.assign(grid);
-  g.index_corners();
 }
 
 std::string GraphUpdater::geometry_difference(const TangentGraph& a, const TangentGraph& b) {
@@ -245,7 +266,7 @@ void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
 
 // Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
 // updated from old, only the slots the later of the two changed are copied (its delta).
-void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
+const UpdateDelta* GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
   const UpdateDelta* d = nullptr;
   if (g.version_ && g.delta_ && g.delta_->parent == old.version_)
     d = g.delta_.get();  // g is old with d's slots changed
@@ -257,7 +278,7 @@ void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
     g.lengths_.assign(old.lengths_.begin(), old.lengths_.end());
     g.succ_.assign(old.succ_.begin(), old.succ_.end());
     g.reverse_.assign(old.reverse_.begin(), old.reverse_.end());
-    return;
+    return nullptr;
   }
   const size_t m = old.targets_.size(), had = std::min(g.targets_.size(), m);
   g.targets_.resize(m);
@@ -272,7 +293,20 @@ void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
   };
   for (const auto& [a, b] : d->ranges)
     if (a < had) copy(a, std::min<size_t>(b, had));
-  for (const EdgeId e : d->singles)
+  constexpr size_t kAhead = 16;  // the singles lie all over the arrays: fetched ahead
+  for (size_t i = 0; i < d->singles.size(); ++i) {
+    if (i + kAhead < d->singles.size() && d->singles[i + kAhead] < had) {
+      const EdgeId f = d->singles[i + kAhead];
+      __builtin_prefetch(old.targets_.data() + f);
+      __builtin_prefetch(old.lengths_.data() + f);
+      __builtin_prefetch(old.succ_.data() + 2 * size_t{f});
+      __builtin_prefetch(old.reverse_.data() + f);
+      __builtin_prefetch(g.targets_.data() + f, 1);
+      __builtin_prefetch(g.lengths_.data() + f, 1);
+      __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
+      __builtin_prefetch(g.reverse_.data() + f, 1);
+    }
+    const EdgeId e = d->singles[i];
     if (e < had) {
       g.targets_[e] = old.targets_[e];
       g.lengths_[e] = old.lengths_[e];
@@ -280,7 +314,9 @@ void GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
       g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{e} + 1];
       g.reverse_[e] = old.reverse_[e];
     }
+  }
   if (had < m) copy(had, m);  // slots the parent did not have
+  return d;
 }
 
 TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
@@ -294,8 +330,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g = std::move(*spare);
     *spare = TangentGraph();
   }
-  sync_edges(g, old);
-  patch_geometry(g, old, grid, changes);
+  // The spare's delta (when it is old's child) is dropped with the spare below: held meanwhile.
+  const std::shared_ptr<const UpdateDelta> spare_delta = g.delta_;
+  const UpdateDelta* synced = sync_edges(g, old);
+  patch_geometry(g, old, grid, changes, synced);
   g.version_ = std::make_shared<const char>();
   g.nodes_ = old.nodes_;
   g.offsets_ = old.offsets_;
@@ -315,6 +353,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   delta->parent = old.version_;
   std::vector<std::pair<EdgeId, EdgeId>>& written = delta->ranges;
   std::vector<EdgeId>& written_single = delta->singles;
+  for (const auto& change : changes) delta->cells.push_back(change.first);
 
   // ---- nodes: ids are kept. An old corner at an area that is no longer the same corner leaves
   // a hole, a new corner at an area fills one (or is appended), the last nodes move into the
@@ -607,6 +646,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::vector<NodeId> flat, ids;
   const auto changed = [&](NodeId u) { return list_of[u] != kNone; };
   std::vector<NodeId> extra;
+  std::vector<uint8_t> gone(n, 0);  // the targets of u's removed edges, while u is merged
+  // Per entry of `flat`, the old edge it is (kNone: an added one); per changed list merged from
+  // its old one, where each old edge went: pos[pos_base[u] + i] is the index in u's new list of
+  // the i-th edge of its old list (kNone: dropped). They give the reverses without searching.
+  std::vector<EdgeId> flat_src, pos, src_ids;
+  std::vector<uint32_t> pos_base(n, kNone);
   for (NodeId u = 0; u < n; ++u) {
     if (!touched[u]) continue;
     // The old list (in angular order) without the edges removed or to area corners, merged with
@@ -625,24 +670,44 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       if (extra.empty() || extra.back() != it->second) extra.push_back(it->second);
     std::sort(extra.begin(), extra.end(), before);
     ids.clear();
+    src_ids.clear();
     size_t x = 0;
-    if (ou != kNone && !at_area[u])
+    const size_t pos_at = pos.size();
+    for (auto it = rb; it != re; ++it) gone[it->second] = 1;
+    const bool merged = ou != kNone && !at_area[u];
+    if (merged)
       for (EdgeId e = old.offsets_[ou]; e < old.ends_[ou]; ++e) {
         const NodeId v = to_new[old.targets_[e]];
-        if (v == kNone || at_area[v]) continue;
-        if (rb != re && std::binary_search(rb, re, std::pair{u, v})) continue;
-        while (x < extra.size() && before(extra[x], v)) ids.push_back(extra[x++]);
+        if (v == kNone || at_area[v] || gone[v]) {
+          pos.push_back(kNone);
+          continue;
+        }
+        while (x < extra.size() && before(extra[x], v)) {
+          ids.push_back(extra[x++]);
+          src_ids.push_back(kNone);
+        }
+        pos.push_back(EdgeId(ids.size()));
         ids.push_back(v);
+        src_ids.push_back(e);
       }
-    while (x < extra.size()) ids.push_back(extra[x++]);
+    for (auto it = rb; it != re; ++it) gone[it->second] = 0;
+    while (x < extra.size()) {
+      ids.push_back(extra[x++]);
+      src_ids.push_back(kNone);
+    }
     bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
                 old.ends_[ou] - old.offsets_[ou] == ids.size();
     for (size_t i = 0; same && i < ids.size(); ++i)
       same = to_new[old.targets_[old.offsets_[ou] + i]] == ids[i];
-    if (same) continue;
+    if (same) {
+      pos.resize(pos_at);
+      continue;
+    }
+    if (merged) pos_base[u] = uint32_t(pos_at);
     list_of[u] = uint32_t(lists.size());
     lists.push_back({uint32_t(flat.size()), uint32_t(flat.size() + ids.size())});
     flat.insert(flat.end(), ids.begin(), ids.end());
+    flat_src.insert(flat_src.end(), src_ids.begin(), src_ids.end());
     ++stats.changed_lists;
   }
 
@@ -706,28 +771,38 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // over the arrays, so they are all found first and their slots fetched ahead.
   struct Into {
     EdgeId e, lo, oe;
+    NodeId v;
   };
   std::vector<Into> into_unchanged;
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
-    const Point pv = g.nodes_[v].point();
-    into_unchanged.clear();
     const NodeId ov = to_old[v];
     EdgeId oe = ov != kNone ? old.offsets_[ov] : 0;
     const EdgeId oend = ov != kNone ? old.ends_[ov] : 0;
+    const uint32_t f0 = lists[list_of[v]].first;
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
       if (changed(u)) continue;
-      while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
-      if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
-      const EdgeId lo = old.reverse_[oe];
-      __builtin_prefetch(g.targets_.data() + lo);
-      __builtin_prefetch(g.reverse_.data() + lo, 1);
-      __builtin_prefetch(g.succ_.data() + 2 * size_t{lo}, 1);
-      into_unchanged.push_back({e, lo, oe});
-      ++oe;
+      EdgeId from = flat_src[f0 + (e - g.offsets_[v])];
+      if (from == kNone) {  // v's list was rescanned: the old edge by a walk along the old list
+        while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
+        if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
+        from = oe++;
+      }
+      into_unchanged.push_back({e, old.reverse_[from], from, v});
     }
-    for (const auto& [e, lo, oe] : into_unchanged) {
+  }
+  {
+    constexpr size_t kAhead = 16;
+    const size_t k = into_unchanged.size();
+    for (size_t i = 0; i < k; ++i) {
+      if (i + kAhead < k) {
+        const EdgeId f = into_unchanged[i + kAhead].lo;
+        __builtin_prefetch(g.targets_.data() + f);
+        __builtin_prefetch(g.reverse_.data() + f, 1);
+        __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
+      }
+      const auto [e, lo, oe, v] = into_unchanged[i];
       if (g.targets_[lo] != v) throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
@@ -736,10 +811,26 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
       written_single.push_back(lo);
     }
+  }
+  for (NodeId v = 0; v < n; ++v) {
+    if (!changed(v)) continue;
+    const Point pv = g.nodes_[v].point();
     // Edges between two changed lists: the reverse by the other list's angular order.
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
       if (!changed(u) || u < v) continue;  // unchanged: above; u < v: done from u's list
+      // Both lists merged from old ones and the edge an old one: where its old reverse went.
+      const EdgeId from = flat_src[lists[list_of[v]].first + (e - g.offsets_[v])];
+      if (from != kNone && pos_base[u] != kNone) {
+        const EdgeId r = old.reverse_[from];
+        const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
+        if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
+        const EdgeId lo = g.offsets_[u] + rel;
+        if (g.targets_[lo] != v) throw std::logic_error("graph update: an edge without its reverse");
+        g.reverse_[e] = lo;
+        g.reverse_[lo] = e;
+        continue;
+      }
       const Point pu = g.nodes_[u].point(), d = pv - pu;
       const AngleLess order{-g.nodes_[u].quadrant.dir()};
       EdgeId lo = g.offsets_[u], hi = g.ends_[u];
@@ -774,6 +865,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const auto taut = [&](Point from, EdgeId w) {
       return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
     };
+    // The edges into v lie all over the arrays: their slots are fetched first.
+    for (EdgeId e = b0; e < b1; ++e) __builtin_prefetch(g.succ_.data() + 2 * size_t{g.reverse_[e]}, 1);
     EdgeId p = mid;
     for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
       const Point from = g.nodes_[g.targets_[e]].point();
