@@ -650,7 +650,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Per entry of `flat`, the old edge it is (kNone: an added one); per changed list merged from
   // its old one, where each old edge went: pos[pos_base[u] + i] is the index in u's new list of
   // the i-th edge of its old list (kNone: dropped). They give the reverses without searching.
-  std::vector<EdgeId> flat_src, pos, src_ids;
+  std::vector<EdgeId> flat_src, pos, src_ids, at;
   std::vector<uint32_t> pos_base(n, kNone);
   for (NodeId u = 0; u < n; ++u) {
     if (!touched[u]) continue;
@@ -675,21 +675,38 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const size_t pos_at = pos.size();
     for (auto it = rb; it != re; ++it) gone[it->second] = 1;
     const bool merged = ou != kNone && !at_area[u];
-    if (merged)
-      for (EdgeId e = old.offsets_[ou]; e < old.ends_[ou]; ++e) {
+    if (merged) {
+      // Where each added edge goes in the old list (binary searches: usually one or two edges
+      // are added to a long list), then the old list with them merged in.
+      const EdgeId b0 = old.offsets_[ou], b1 = old.ends_[ou];
+      at.clear();
+      for (const NodeId w : extra) {
+        const Point d = g.nodes_[w].point() - pu;
+        EdgeId lo = at.empty() ? b0 : at.back(), hi = b1;
+        while (lo < hi) {
+          const EdgeId m = lo + (hi - lo) / 2;
+          if (order.list_less(old.nodes_[old.targets_[m]].point() - pu, d))
+            lo = m + 1;
+          else
+            hi = m;
+        }
+        at.push_back(lo);
+      }
+      for (EdgeId e = b0; e < b1; ++e) {
+        while (x < extra.size() && at[x] == e) {
+          ids.push_back(extra[x++]);
+          src_ids.push_back(kNone);
+        }
         const NodeId v = to_new[old.targets_[e]];
         if (v == kNone || at_area[v] || gone[v]) {
           pos.push_back(kNone);
           continue;
         }
-        while (x < extra.size() && before(extra[x], v)) {
-          ids.push_back(extra[x++]);
-          src_ids.push_back(kNone);
-        }
         pos.push_back(EdgeId(ids.size()));
         ids.push_back(v);
         src_ids.push_back(e);
       }
+    }
     for (auto it = rb; it != re; ++it) gone[it->second] = 0;
     while (x < extra.size()) {
       ids.push_back(extra[x++]);
