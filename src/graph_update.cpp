@@ -201,7 +201,19 @@ void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, cons
     g.scanner_ = old.scanner_;
   }
   set_bits(g, grid, changes);
-  g.regions_.assign(grid);
+  // The regions: derived from old's around the changes when that is exact, else anew.
+  int x0 = grid.width(), y0 = grid.height(), x1 = -1, y1 = -1;
+  bool all_freed = true, all_blocked = true;
+  for (const auto& [c, freed] : changes) {
+    x0 = std::min(x0, c.x);
+    y0 = std::min(y0, c.y);
+    x1 = std::max(x1, c.x);
+    y1 = std::max(y1, c.y);
+    (freed ? all_blocked : all_freed) = false;
+  }
+  if (!(all_freed || all_blocked) ||
+      !g.regions_.assign_local(grid, old.regions_, x0, y0, x1, y1, all_freed))
+    g.regions_.assign(grid);
   g.index_corners();
 }
 

@@ -285,6 +285,100 @@ void Regions::assign(const Grid& grid) {
   }
 }
 
+bool Regions::assign_local(const Grid& grid, const Regions& before, int x0, int y0, int x1,
+                           int y1, bool freed) {
+  const int w = grid.width(), h = grid.height();
+  if (before.width_ != w || before.height_ != h) return false;
+  // The window: the rectangle grown by one cell, inside the map.
+  const int wx0 = std::max(0, x0 - 1), wy0 = std::max(0, y0 - 1);
+  const int wx1 = std::min(w - 1, x1 + 1), wy1 = std::min(h - 1, y1 + 1);
+  const int ww = wx1 - wx0 + 1, wh = wy1 - wy0 + 1;
+  if (int64_t{ww} * wh > (int64_t{1} << 16)) return false;
+  // Before: every free cell of the window in one region (so none vanishes or appears).
+  int32_t region = -1;
+  for (int y = wy0; y <= wy1; ++y)
+    for (int x = wx0; x <= wx1; ++x) {
+      const int32_t l = before.label({x, y});
+      if (l < 0) continue;
+      if (region >= 0 && l != region) return false;
+      region = l;
+    }
+  if (region < 0) return false;
+  // After: the window's free cells connected within it (a flood fill, edge-adjacent cells).
+  std::vector<uint8_t> seen(size_t(ww) * size_t(wh), 0);
+  std::vector<int> stack;
+  size_t free_cells = 0, reached = 0;
+  for (int y = wy0; y <= wy1; ++y)
+    for (int x = wx0; x <= wx1; ++x)
+      if (!grid.blocked(x, y)) {
+        ++free_cells;
+        if (stack.empty() && reached == 0) {
+          stack.push_back((y - wy0) * ww + (x - wx0));
+          seen[size_t(stack.back())] = 1;
+        }
+      }
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    ++reached;
+    const int x = wx0 + i % ww, y = wy0 + i / ww;
+    const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+    for (int k = 0; k < 4; ++k) {
+      if (nx[k] < wx0 || nx[k] > wx1 || ny[k] < wy0 || ny[k] > wy1) continue;
+      const int j = (ny[k] - wy0) * ww + (nx[k] - wx0);
+      if (seen[size_t(j)] || grid.blocked(nx[k], ny[k])) continue;
+      seen[size_t(j)] = 1;
+      stack.push_back(j);
+    }
+  }
+  if (reached != free_cells) return false;
+  // The region's first cell (labels are numbered by it): unchanged when it lies before the
+  // rectangle's first row, or in it but before every changed cell and still free.
+  const Run* first = nullptr;
+  for (const Run& r : before.runs_)
+    if (r.label == region) {
+      first = &r;
+      break;
+    }
+  if (!first) return false;
+  const int first_y = int(std::upper_bound(before.row_start_.begin(), before.row_start_.end(),
+                                           uint32_t(first - before.runs_.data())) -
+                          before.row_start_.begin()) - 1;
+  if (first_y >= y0) {
+    // Blocking: the first cell must stay free; freeing: no freed cell may come before it. Both
+    // hold when the first cell lies before the rectangle in row-major order and is free.
+    const bool before_rect = first_y < y0 || (first_y == y0 && first->x0 < x0);
+    if (!before_rect || grid.blocked(first->x0, first_y)) return false;
+  }
+  (void)freed;
+  // The runs: those of the rectangle's rows found anew, labelled `region` when they meet the
+  // window's columns and as before otherwise; the other rows' as they were.
+  width_ = w;
+  height_ = h;
+  count_ = before.count_;
+  runs_.assign(before.runs_.begin(), before.runs_.begin() + before.row_start_[size_t(y0)]);
+  row_start_.assign(before.row_start_.begin(), before.row_start_.begin() + y0 + 1);
+  const BitPlane& cells = grid.cells();
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = cells.find_clear_in_row(y, 0, w - 1); x < w;) {
+      const int end = cells.find_set_in_row(y, x, w - 1);  // run x .. end-1
+      const bool meets = x <= wx1 && end - 1 >= wx0;
+      const int32_t l = meets ? region : before.label({x, y});
+      if (l < 0) return false;  // cannot happen: such a run was free before
+      runs_.push_back({x, end - 1, l});
+      if (end >= w) break;
+      x = cells.find_clear_in_row(y, end, w - 1);
+    }
+    row_start_.push_back(uint32_t(runs_.size()));
+  }
+  const uint32_t tail = before.row_start_[size_t(y1) + 1];
+  const int64_t shift = int64_t(runs_.size()) - int64_t(tail);
+  runs_.insert(runs_.end(), before.runs_.begin() + tail, before.runs_.end());
+  for (int y = y1 + 1; y < h; ++y)
+    row_start_.push_back(uint32_t(int64_t{before.row_start_[size_t(y) + 1]} + shift));
+  return true;
+}
+
 int32_t Regions::label(Cell c) const {
   if (c.x < 0 || c.y < 0 || c.x >= width_ || c.y >= height_) return -1;
   const auto begin = runs_.begin() + row_start_[c.y], end = runs_.begin() + row_start_[c.y + 1];

@@ -135,6 +135,13 @@ class Regions {
   explicit Regions(const Grid& grid) { assign(grid); }
   /// The regions of `grid`, reusing this object's memory (the graph update).
   void assign(const Grid& grid);
+  /// The regions of `grid`, a map that differs from the one of `before` only in cells of the
+  /// rectangle [x0, x1] x [y0, y1] (which only became blocked, or with `freed` only free), when
+  /// they follow from `before` locally: the free cells of the rectangle grown by one cell all
+  /// connected within it, and all of one region before; the region keeping its first cell in
+  /// row-major order. Returns false otherwise (this object is then unspecified): assign() then.
+  bool assign_local(const Grid& grid, const Regions& before, int x0, int y0, int x1, int y1,
+                    bool freed);
   /// Region label of a free cell, or -1 for a blocked or outside cell.
   int32_t label(Cell c) const;
   int32_t count() const { return count_; }
