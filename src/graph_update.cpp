@@ -681,16 +681,18 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
          it != added.end() && it->first == u; ++it)
       if (extra.empty() || extra.back() != it->second) extra.push_back(it->second);
     std::sort(extra.begin(), extra.end(), before);
-    ids.clear();
-    src_ids.clear();
-    size_t x = 0;
-    const size_t pos_at = pos.size();
-    for (auto it = rb; it != re; ++it) gone[it->second] = 1;
+    // Written into buffers sized for the longest outcome (the old list and every added edge).
     const bool merged = ou != kNone && !at_area[u];
+    const EdgeId b0 = merged ? old.offsets_[ou] : 0, b1 = merged ? old.ends_[ou] : 0;
+    ids.resize(size_t{b1 - b0} + extra.size());
+    src_ids.resize(ids.size());
+    size_t k = 0, x = 0;
+    const size_t pos_at = pos.size();
+    pos.resize(pos_at + (b1 - b0));
+    for (auto it = rb; it != re; ++it) gone[it->second] = 1;
     if (merged) {
       // Where each added edge goes in the old list (binary searches: usually one or two edges
       // are added to a long list), then the old list with them merged in.
-      const EdgeId b0 = old.offsets_[ou], b1 = old.ends_[ou];
       at.clear();
       for (const NodeId w : extra) {
         const Point d = g.nodes_[w].point() - pu;
@@ -706,24 +708,26 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
       for (EdgeId e = b0; e < b1; ++e) {
         while (x < extra.size() && at[x] == e) {
-          ids.push_back(extra[x++]);
-          src_ids.push_back(kNone);
+          ids[k] = extra[x++];
+          src_ids[k++] = kNone;
         }
         const NodeId v = to_new[old.targets_[e]];
         if (v == kNone || at_area[v] || gone[v]) {
-          pos.push_back(kNone);
+          pos[pos_at + (e - b0)] = kNone;
           continue;
         }
-        pos.push_back(EdgeId(ids.size()));
-        ids.push_back(v);
-        src_ids.push_back(e);
+        pos[pos_at + (e - b0)] = EdgeId(k);
+        ids[k] = v;
+        src_ids[k++] = e;
       }
     }
     for (auto it = rb; it != re; ++it) gone[it->second] = 0;
     while (x < extra.size()) {
-      ids.push_back(extra[x++]);
-      src_ids.push_back(kNone);
+      ids[k] = extra[x++];
+      src_ids[k++] = kNone;
     }
+    ids.resize(k);
+    src_ids.resize(k);
     bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
                 old.ends_[ou] - old.offsets_[ou] == ids.size();
     for (size_t i = 0; same && i < ids.size(); ++i)
