@@ -214,7 +214,26 @@ void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, cons
   if (!(all_freed || all_blocked) ||
       !g.regions_.assign_local(grid, old.regions_, x0, y0, x1, y1, all_freed))
     g.regions_.assign(grid);
-  g.index_corners();
+  // The node lookup's prefix counts: old's, counted anew over the words of the vertex rows that
+  // changed (y0 .. y1 + 1) and shifted by the difference after them.
+  const BitPlane& corners = g.scanner_.corners();
+  const size_t stride = corners.stride(), words = stride * (size_t(corners.height()) + 2);
+  if (old.word_prefix_.size() != words || y1 < y0) {
+    g.index_corners();
+  } else {
+    g.word_prefix_ = old.word_prefix_;
+    const uint64_t* all = corners.row_words(-1);
+    const size_t wa = (size_t(y0) + 1) * stride, wb = std::min(words, (size_t(y1) + 3) * stride);
+    uint32_t count = old.word_prefix_[wa];
+    for (size_t w = wa; w < wb; ++w) {
+      g.word_prefix_[w] = count;
+      count += uint32_t(std::popcount(all[w]));
+    }
+    if (wb < words) {
+      const uint32_t delta = count - old.word_prefix_[wb];  // modulo 2^32, as the sums are
+      for (size_t w = wb; w < words; ++w) g.word_prefix_[w] += delta;
+    }
+  }
 }
 
 void GraphUpdater::set_bits(TangentGraph& g, const Grid& grid,
@@ -465,18 +484,18 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       return na.vy != nb.vy ? na.vy < nb.vy : na.vx < nb.vx;
     };
     std::sort(added_ids.begin(), added_ids.end(), row_major);
-    std::vector<NodeId> ranks;
-    ranks.reserve(n);
-    size_t a = 0;
+    std::vector<NodeId>& ranks = g.rank_node_;
+    ranks.resize(n0 + added_ids.size());
+    size_t a = 0, k = 0;
     for (size_t r = 0; r < n0; ++r) {
       const NodeId id = to_new[old.rank_node_.empty() ? r : old.rank_node_[r]];
       if (id == kNone) continue;
-      while (a < added_ids.size() && row_major(added_ids[a], id)) ranks.push_back(added_ids[a++]);
-      ranks.push_back(id);
+      while (a < added_ids.size() && row_major(added_ids[a], id)) ranks[k++] = added_ids[a++];
+      ranks[k++] = id;
     }
-    while (a < added_ids.size()) ranks.push_back(added_ids[a++]);
-    if (ranks.size() != n) throw std::logic_error("graph update: the node lookup lost a node");
-    g.rank_node_ = std::move(ranks);
+    while (a < added_ids.size()) ranks[k++] = added_ids[a++];
+    if (k != n) throw std::logic_error("graph update: the node lookup lost a node");
+    ranks.resize(n);
   }
   // ---- edge changes: (a, b) pairs of new ids, both directions ----
   std::vector<std::pair<NodeId, NodeId>> removed, added;
@@ -776,14 +795,19 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     EdgeId e = g.offsets_[u];
     g.ends_[u] = e + len;
     written.push_back({e, e + len});
-    const Point pu = g.nodes_[u].point();
+    const Node& nu = g.nodes_[u];
+    const Point pu = nu.point();
+    TangentGraph::Reach reach{nu.vx, nu.vy, nu.vx, nu.vy};
     for (uint32_t i = b; i < b + len; ++i, ++e) {
       const NodeId v = flat[i];
       g.targets_[e] = v;
-      const Point d = g.nodes_[v].point() - pu;
+      const Node& nv = g.nodes_[v];
+      const Point d = nv.point() - pu;
       g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
+      reach = {std::min(reach.x0, nv.vx), std::min(reach.y0, nv.vy), std::max(reach.x1, nv.vx),
+               std::max(reach.y1, nv.vy)};
     }
-    g.set_reach(u);
+    g.reach_[u] = reach;
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
   // Edges of unchanged lists to a node that moved to another id: their targets.
@@ -828,6 +852,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   {
     constexpr size_t kAhead = 16;
     const size_t k = into_unchanged.size();
+    written_single.reserve(written_single.size() + k);
     for (size_t i = 0; i < k; ++i) {
       if (i + kAhead < k) {
         const EdgeId f = into_unchanged[i + kAhead].lo;
