@@ -157,6 +157,10 @@ bool still_legal_shallow(const BitPlane& cells, const BitPlane& vertices, Point 
 // parent's edge_slots(). Everything else is equal, slot for slot, unused slots included.
 struct UpdateDelta {
   std::shared_ptr<const char> parent;  // the parent's version_
+  size_t parent_slots = 0;             // the parent's edge_slots()
+  // The parent's own delta (without its `up`, so that a chain of updates keeps two levels):
+  // a spare and the graph updated from may be siblings or cousins, not only parent and child.
+  std::shared_ptr<const UpdateDelta> up;
   std::vector<std::pair<EdgeId, EdgeId>> ranges;  // [a, b), in any order, may overlap
   std::vector<EdgeId> singles;                    // single slots, in any order
   std::vector<Cell> cells;                        // the cells that changed (the planes' bits)
@@ -174,7 +178,7 @@ class GraphUpdater {
   // planes are made old's by setting only the bits of synced's cells.
   static void patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
                              const std::vector<std::pair<Cell, bool>>& changes,
-                             const UpdateDelta* synced);
+                             const std::vector<const UpdateDelta*>& synced);
   // The bits of the cells in `changes` and of their vertices, in every plane, as in `grid`.
   static void set_bits(TangentGraph& g, const Grid& grid,
                        const std::vector<std::pair<Cell, bool>>& changes);
@@ -182,19 +186,20 @@ class GraphUpdater {
   // The first inconsistency of a graph's layout (lists in their slots and disjoint, the node
   // lookup, every reverse and successor range inside the right list), or "".
   static std::string layout_difference(const TangentGraph& g);
-  // Returns the delta it copied by (nullptr: it copied everything).
-  static const UpdateDelta* sync_edges(TangentGraph& g, const TangentGraph& old);
+  // Returns the deltas it copied by (empty: it copied everything; a null entry: nothing).
+  static std::vector<const UpdateDelta*> sync_edges(TangentGraph& g, const TangentGraph& old);
   static void reserve_edges(TangentGraph& g, size_t slots);
 };
 
 void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
                                   const std::vector<std::pair<Cell, bool>>& changes,
-                                  const UpdateDelta* synced) {
+                                  const std::vector<const UpdateDelta*>& synced) {
   g.grid_ = grid;
-  if (synced) {  // g's planes differ from old's at synced's cells only: those set as old has them
+  if (!synced.empty()) {  // g's planes differ from old's at the deltas' cells only: set as old's
     std::vector<std::pair<Cell, bool>> back;
-    back.reserve(synced->cells.size());
-    for (const Cell c : synced->cells) back.push_back({c, !old.grid_.blocked(c)});
+    for (const UpdateDelta* d : synced)
+      if (d)
+        for (const Cell c : d->cells) back.push_back({c, !old.grid_.blocked(c)});
     set_bits(g, old.grid_, back);
   } else {
     g.los_ = old.los_;
@@ -297,21 +302,52 @@ void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
 
 // Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
 // updated from old, only the slots the later of the two changed are copied (its delta).
-const UpdateDelta* GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
-  const UpdateDelta* d = nullptr;
-  if (g.version_ && g.delta_ && g.delta_->parent == old.version_)
-    d = g.delta_.get();  // g is old with d's slots changed
-  else if (g.version_ && old.delta_ && old.delta_->parent == g.version_)
-    d = old.delta_.get();  // old is g with d's slots changed
-  if (!d) {
+std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g,
+                                                         const TangentGraph& old) {
+  // The graphs g and old came from, up to two levels each, with the deltas on the way: where the
+  // two chains meet, g and old differ only in those deltas' slots and the slots beyond the
+  // common ancestor's.
+  struct Level {
+    const char* version;
+    std::vector<const UpdateDelta*> deltas;  // from the graph up to this ancestor
+  };
+  const auto chain = [](const TangentGraph& x) {
+    std::vector<Level> c;
+    if (!x.version_) return c;
+    c.push_back({x.version_.get(), {}});
+    for (const UpdateDelta* d = x.delta_.get(); d && d->parent; d = d->up.get()) {
+      std::vector<const UpdateDelta*> deltas = c.back().deltas;
+      deltas.push_back(d);
+      c.push_back({d->parent.get(), std::move(deltas)});
+    }
+    return c;
+  };
+  const std::vector<Level> cg = chain(g), co = chain(old);
+  const Level *lg = nullptr, *lo = nullptr;
+  for (const Level& a : cg) {
+    for (const Level& b : co)
+      if (a.version == b.version) {
+        lg = &a;
+        lo = &b;
+        break;
+      }
+    if (lg) break;
+  }
+  if (!lg) {
     reserve_edges(g, old.targets_.size());
     g.targets_.assign(old.targets_.begin(), old.targets_.end());
     g.lengths_.assign(old.lengths_.begin(), old.lengths_.end());
     g.succ_.assign(old.succ_.begin(), old.succ_.end());
     g.reverse_.assign(old.reverse_.begin(), old.reverse_.end());
-    return nullptr;
+    return {};
   }
-  const size_t m = old.targets_.size(), had = std::min(g.targets_.size(), m);
+  std::vector<const UpdateDelta*> used = lg->deltas;
+  used.insert(used.end(), lo->deltas.begin(), lo->deltas.end());
+  const size_t m = old.targets_.size();
+  size_t ancestor = m;  // the common ancestor's slots: those of the last parent on either path
+  if (!lg->deltas.empty()) ancestor = lg->deltas.back()->parent_slots;
+  if (!lo->deltas.empty()) ancestor = lo->deltas.back()->parent_slots;
+  const size_t had = std::min({g.targets_.size(), m, ancestor});
   g.targets_.resize(m);
   g.lengths_.resize(m);
   g.succ_.resize(2 * m);
@@ -322,6 +358,7 @@ const UpdateDelta* GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph&
     std::copy(old.succ_.begin() + 2 * a, old.succ_.begin() + 2 * b, g.succ_.begin() + 2 * a);
     std::copy(old.reverse_.begin() + a, old.reverse_.begin() + b, g.reverse_.begin() + a);
   };
+  for (const UpdateDelta* d : used) {
   for (const auto& [a, b] : d->ranges)
     if (a < had) copy(a, std::min<size_t>(b, had));
   constexpr size_t kAhead = 16;  // the singles lie all over the arrays: fetched ahead
@@ -346,8 +383,10 @@ const UpdateDelta* GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph&
       g.reverse_[e] = old.reverse_[e];
     }
   }
-  if (had < m) copy(had, m);  // slots the parent did not have
-  return d;
+  }
+  if (had < m) copy(had, m);  // slots the common ancestor did not have
+  if (used.empty()) used.push_back(nullptr);  // synced, nothing to copy (g is a copy of old)
+  return used;
 }
 
 TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
@@ -363,7 +402,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   }
   // The spare's delta (when it is old's child) is dropped with the spare below: held meanwhile.
   const std::shared_ptr<const UpdateDelta> spare_delta = g.delta_;
-  const UpdateDelta* synced = sync_edges(g, old);
+  const std::vector<const UpdateDelta*> synced = sync_edges(g, old);
   patch_geometry(g, old, grid, changes, synced);
   g.version_ = std::make_shared<const char>();
   g.nodes_ = old.nodes_;
@@ -382,6 +421,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Slots written (the new delta): the changed lists' and single ones.
   auto delta = std::make_shared<UpdateDelta>();
   delta->parent = old.version_;
+  delta->parent_slots = old.targets_.size();
+  if (old.delta_) {  // old's own delta, one level only
+    auto up = std::make_shared<UpdateDelta>(*old.delta_);
+    up->up.reset();
+    delta->up = std::move(up);
+  }
   std::vector<std::pair<EdgeId, EdgeId>>& written = delta->ranges;
   std::vector<EdgeId>& written_single = delta->singles;
   for (const auto& change : changes) delta->cells.push_back(change.first);

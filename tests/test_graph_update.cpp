@@ -216,6 +216,28 @@ TEST(GraphUpdate, SpareFromTheSameOriginEqualsAFreshBuild) {
     if (HasFatalFailure()) return;
     spare = std::move(next);
   }
+  // The benchmark's "free" loop: each block undone on its own graph (one made from base per
+  // place), each result in the memory of the one before (made from another such graph: the spare
+  // and the graph updated from are cousins, two updates from base each).
+  std::vector<std::vector<Cell>> places;
+  std::vector<TangentGraph> blocked_graphs;
+  for (int step = 0; step < 6; ++step) {
+    const int side = std::array{1, 8, 20}[size_t(step % 3)];
+    const int x0 = int(rng() % unsigned(256 - side)), y0 = int(rng() % unsigned(256 - side));
+    std::vector<Cell> cells;
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = x0; x < x0 + side; ++x)
+        if (!base.grid().blocked(x, y)) cells.push_back({x, y});
+    blocked_graphs.push_back(update_graph(base, cells, {}));
+    places.push_back(std::move(cells));
+  }
+  spare = TangentGraph();
+  for (int round = 0; round < 2; ++round)
+    for (size_t p = 0; p < places.size(); ++p) {
+      TangentGraph next = update_graph(blocked_graphs[p], {}, places[p], nullptr, &spare);
+      EXPECT_TRUE(graph_difference(next, base).empty()) << "place " << p << " round " << round;
+      spare = std::move(next);
+    }
 }
 
 TEST(GraphUpdate, CompactedIsTheFreshBuildAndTheFileIsTheSame) {
