@@ -135,10 +135,11 @@ QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
                        const QueryOptions& options, Workspace& workspace) {
   query::validate(graph.grid(), start, goal, options);
   // The heuristic's search tells its batches by the top bit of an edge id (search/heuristic.cpp):
-  // 2^31 directed edges (some 60 GB of graph) are beyond it.
-  if (graph.edge_count() * 2 >= detail::kBatch)
-    throw std::length_error("the graph has " + std::to_string(graph.edge_count() * 2) +
-                            " directed edges; the search takes fewer than 2^31");
+  // 2^31 directed edges (some 60 GB of graph) are beyond it. The ids go up to edge_slots()
+  // (2 * edge_count() but for an updated graph's unused slots).
+  if (graph.edge_slots() >= detail::kBatch)
+    throw std::length_error("the graph has " + std::to_string(graph.edge_slots()) +
+                            " directed edge slots; the search takes fewer than 2^31");
   QueryResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto ms_since = [](auto t) {
