@@ -285,8 +285,8 @@ void Regions::assign(const Grid& grid) {
   }
 }
 
-bool Regions::assign_local(const Grid& grid, const Regions& before, int x0, int y0, int x1,
-                           int y1, bool freed) {
+bool Regions::assign_local(const Grid& grid, const Regions& before, int x0, int y0, int x1, int y1,
+                           bool freed) {
   const int w = grid.width(), h = grid.height();
   if (before.width_ != w || before.height_ != h) return false;
   // The window: the rectangle grown by one cell, inside the map.
@@ -343,7 +343,8 @@ bool Regions::assign_local(const Grid& grid, const Regions& before, int x0, int 
   if (!first) return false;
   const int first_y = int(std::upper_bound(before.row_start_.begin(), before.row_start_.end(),
                                            uint32_t(first - before.runs_.data())) -
-                          before.row_start_.begin()) - 1;
+                          before.row_start_.begin()) -
+                      1;
   if (first_y >= y0) {
     // Blocking: the first cell must stay free; freeing: no freed cell may come before it. Both
     // hold when the first cell lies before the rectangle in row-major order and is free.
