@@ -14,9 +14,7 @@ if [ -z "$cf" ]; then
   echo "format: clang-format 14 is needed (apt-get install clang-format-14)" >&2
   exit 2
 fi
-# Left out for now: files with changes under way on other branches, formatted once those land.
-excluded='^(src/search/|src/tangent_graph\.cpp$|include/taut/tangent_graph\.hpp$|src/graph_update\.cpp$|src/io/graph_file\.cpp$)'
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' | grep -Ev "$excluded")
+mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h')
 if [ "${1:-}" = --check ]; then
   "$cf" --dry-run --Werror "${files[@]}"
   echo "format: ${#files[@]} files as .clang-format wants them"

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -98,8 +98,8 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
 // vertices of [bx0, bx1 + 1] x [by0, by1 + 1]): the tests of LineOfSight::legal (geometry.cpp,
 // legal_shallow) restricted to those cells and vertices, as every other one has the result it
 // had before, legal.
-bool still_legal_shallow(const BitPlane& cells, const BitPlane& vertices, Point p, Point q,
-                         int bx0, int by0, int bx1, int by1) {
+bool still_legal_shallow(const BitPlane& cells, const BitPlane& vertices, Point p, Point q, int bx0,
+                         int by0, int bx1, int by1) {
   if (p.y > q.y || (p.y == q.y && p.x > q.x)) std::swap(p, q);
   const auto vertex_blocked = [&](int64_t x, int64_t y) {  // (x, y) even
     const int64_t vx = x / 2, vy = y / 2;
@@ -302,8 +302,7 @@ void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
 
 // Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
 // updated from old, only the slots the later of the two changed are copied (its delta).
-std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g,
-                                                         const TangentGraph& old) {
+std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
   // The graphs g and old came from, up to two levels each, with the deltas on the way: where the
   // two chains meet, g and old differ only in those deltas' slots and the slots beyond the
   // common ancestor's.
@@ -359,32 +358,32 @@ std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g,
     std::copy(old.reverse_.begin() + a, old.reverse_.begin() + b, g.reverse_.begin() + a);
   };
   for (const UpdateDelta* d : used) {
-  for (const auto& [a, b] : d->ranges)
-    if (a < had) copy(a, std::min<size_t>(b, had));
-  constexpr size_t kAhead = 16;  // the singles lie all over the arrays: fetched ahead
-  for (size_t i = 0; i < d->singles.size(); ++i) {
-    if (i + kAhead < d->singles.size() && d->singles[i + kAhead] < had) {
-      const EdgeId f = d->singles[i + kAhead];
-      __builtin_prefetch(old.targets_.data() + f);
-      __builtin_prefetch(old.lengths_.data() + f);
-      __builtin_prefetch(old.succ_.data() + 2 * size_t{f});
-      __builtin_prefetch(old.reverse_.data() + f);
-      __builtin_prefetch(g.targets_.data() + f, 1);
-      __builtin_prefetch(g.lengths_.data() + f, 1);
-      __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
-      __builtin_prefetch(g.reverse_.data() + f, 1);
-    }
-    const EdgeId e = d->singles[i];
-    if (e < had) {
-      g.targets_[e] = old.targets_[e];
-      g.lengths_[e] = old.lengths_[e];
-      g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{e}];
-      g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{e} + 1];
-      g.reverse_[e] = old.reverse_[e];
+    for (const auto& [a, b] : d->ranges)
+      if (a < had) copy(a, std::min<size_t>(b, had));
+    constexpr size_t kAhead = 16;  // the singles lie all over the arrays: fetched ahead
+    for (size_t i = 0; i < d->singles.size(); ++i) {
+      if (i + kAhead < d->singles.size() && d->singles[i + kAhead] < had) {
+        const EdgeId f = d->singles[i + kAhead];
+        __builtin_prefetch(old.targets_.data() + f);
+        __builtin_prefetch(old.lengths_.data() + f);
+        __builtin_prefetch(old.succ_.data() + 2 * size_t{f});
+        __builtin_prefetch(old.reverse_.data() + f);
+        __builtin_prefetch(g.targets_.data() + f, 1);
+        __builtin_prefetch(g.lengths_.data() + f, 1);
+        __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
+        __builtin_prefetch(g.reverse_.data() + f, 1);
+      }
+      const EdgeId e = d->singles[i];
+      if (e < had) {
+        g.targets_[e] = old.targets_[e];
+        g.lengths_[e] = old.lengths_[e];
+        g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{e}];
+        g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{e} + 1];
+        g.reverse_[e] = old.reverse_[e];
+      }
     }
   }
-  }
-  if (had < m) copy(had, m);  // slots the common ancestor did not have
+  if (had < m) copy(had, m);                  // slots the common ancestor did not have
   if (used.empty()) used.push_back(nullptr);  // synced, nothing to copy (g is a copy of old)
   return used;
 }
@@ -475,7 +474,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
           g.offsets_.insert(g.offsets_.end() - 1, g.offsets_.back());
           g.ends_.push_back(g.offsets_.back());
           g.slot_end_.push_back(g.offsets_.back());  // no slot
-          g.reach_.push_back({});                     // set with its list
+          g.reach_.push_back({});                    // set with its list
           is_new.push_back(0);
         }
         is_new[id] = 1;
@@ -574,11 +573,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     for (const Area& a : areas) {
       if (!legal) break;
       if (!a.touches(pu, pv)) continue;
-      legal = adx >= ady ? still_legal_shallow(g.los_.cells_, g.los_.vertices_, pu, pv, a.x0,
-                                               a.y0, a.x1, a.y1)
-                         : still_legal_shallow(g.los_.cells_t_, g.los_.vertices_t_,
-                                               {pu.y, pu.x}, {pv.y, pv.x}, a.y0, a.x0, a.y1,
-                                               a.x1);
+      legal = adx >= ady ? still_legal_shallow(g.los_.cells_, g.los_.vertices_, pu, pv, a.x0, a.y0,
+                                               a.x1, a.y1)
+                         : still_legal_shallow(g.los_.cells_t_, g.los_.vertices_t_, {pu.y, pu.x},
+                                               {pv.y, pv.x}, a.y0, a.x0, a.y1, a.x1);
     }
     if (!legal) {
       removed.push_back({nu, nv});
@@ -929,7 +927,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
         if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
         const EdgeId lo = g.offsets_[u] + rel;
-        if (g.targets_[lo] != v) throw std::logic_error("graph update: an edge without its reverse");
+        if (g.targets_[lo] != v)
+          throw std::logic_error("graph update: an edge without its reverse");
         g.reverse_[e] = lo;
         g.reverse_[lo] = e;
         continue;
@@ -969,7 +968,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
     };
     // The edges into v lie all over the arrays: their slots are fetched first.
-    for (EdgeId e = b0; e < b1; ++e) __builtin_prefetch(g.succ_.data() + 2 * size_t{g.reverse_[e]}, 1);
+    for (EdgeId e = b0; e < b1; ++e)
+      __builtin_prefetch(g.succ_.data() + 2 * size_t{g.reverse_[e]}, 1);
     EdgeId p = mid;
     for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
       const Point from = g.nodes_[g.targets_[e]].point();
@@ -1106,8 +1106,7 @@ std::string GraphUpdater::layout_difference(const TangentGraph& g) {
 std::string graph_difference(const TangentGraph& a_in, const TangentGraph& b_in) {
   // Canonically: each graph's layout checked, then both in the compact layout compared.
   for (const TangentGraph* g : {&a_in, &b_in})
-    if (std::string layout = GraphUpdater::layout_difference(*g); !layout.empty())
-      return layout;
+    if (std::string layout = GraphUpdater::layout_difference(*g); !layout.empty()) return layout;
   TangentGraph ca, cb;
   if (!a_in.compact()) ca = a_in.compacted();
   if (!b_in.compact()) cb = b_in.compacted();

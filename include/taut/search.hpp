@@ -132,8 +132,7 @@ class Workspace {
   struct Impl;  ///< private to the search (src/search/)
 
  private:
-  friend QueryResult find_paths(const TangentGraph&, Cell, Cell, const QueryOptions&,
-                                Workspace&);
+  friend QueryResult find_paths(const TangentGraph&, Cell, Cell, const QueryOptions&, Workspace&);
   std::unique_ptr<Impl> impl_;
 };
 

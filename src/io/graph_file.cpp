@@ -5,15 +5,16 @@
 #include <unistd.h>
 
 #include <bit>
-#include <cstdlib>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
 
+#include "fnv1a.hpp"
 #include "taut/errors.hpp"
 #include "taut/io/input_file.hpp"
 
@@ -75,11 +76,7 @@ uint64_t graph_checksum(std::string_view bytes) {
 }
 
 uint64_t fnv1a64(std::string_view bytes, uint64_t h) {
-  for (const char c : bytes) {
-    h ^= uint8_t(c);
-    h *= 0x100000001b3ull;
-  }
-  return h;
+  return detail::fnv1a(bytes, h);
 }
 
 std::string encode_graph(const TangentGraph& graph) {
@@ -253,8 +250,7 @@ std::string compare_graphs(const TangentGraph& a_in, const TangentGraph& b_in) {
     return std::to_string(a.node_count()) + " nodes, the fresh build has " +
            std::to_string(b.node_count());
   for (size_t u = 0; u < a.node_count(); ++u)
-    if (!(a.node(NodeId(u)) == b.node(NodeId(u))))
-      return "node " + std::to_string(u) + " differs";
+    if (!(a.node(NodeId(u)) == b.node(NodeId(u)))) return "node " + std::to_string(u) + " differs";
   if (a.targets().size() != b.targets().size())
     return std::to_string(a.targets().size()) + " directed edges, the fresh build has " +
            std::to_string(b.targets().size());
@@ -271,9 +267,9 @@ std::string compare_graphs(const TangentGraph& a_in, const TangentGraph& b_in) {
     if (a.succ_begin(EdgeId(e)) != b.succ_begin(EdgeId(e)) ||
         a.succ_end(EdgeId(e)) != b.succ_end(EdgeId(e)))
       return "the taut successors of directed edge " + std::to_string(e) + " are " +
-             std::to_string(a.succ_begin(EdgeId(e))) + ".." + std::to_string(a.succ_end(EdgeId(e))) +
-             ", in the fresh build " + std::to_string(b.succ_begin(EdgeId(e))) + ".." +
-             std::to_string(b.succ_end(EdgeId(e)));
+             std::to_string(a.succ_begin(EdgeId(e))) + ".." +
+             std::to_string(a.succ_end(EdgeId(e))) + ", in the fresh build " +
+             std::to_string(b.succ_begin(EdgeId(e))) + ".." + std::to_string(b.succ_end(EdgeId(e)));
   return "";
 }
 
@@ -355,9 +351,8 @@ TangentGraph load_graph(const std::string& path, const Grid& grid) {
   in.read(0, head_bytes, head_size);
   const std::string_view head(head_bytes, head_size);
   const Layout l = check_header(head, size, path);
-  return decode_body(head, l, grid, path, [&](size_t at, void* dst, size_t n) {
-    in.read(at, dst, n);
-  });
+  return decode_body(head, l, grid, path,
+                     [&](size_t at, void* dst, size_t n) { in.read(at, dst, n); });
 }
 
 }  // namespace taut::io

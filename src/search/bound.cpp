@@ -106,8 +106,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     BoundScratch::Touch t = sc.touch(y);
     if (t == BoundScratch::untested) {
       const NodeId to = g_.target(y);
-      t = touches(a, g_.node(to).point(), from == v) ? BoundScratch::touches
-                                                     : BoundScratch::clear;
+      t = touches(a, g_.node(to).point(), from == v) ? BoundScratch::touches : BoundScratch::clear;
       sc.set_touch(y, t);
       // The test is symmetric but for the exception at v: the reverse edge has the same answer.
       if (from != v && to != v) sc.set_touch(g_.reverse(y), t);
@@ -172,8 +171,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   };
   // Marks node n reached from v; false when it meets the search back or sees the goal.
   auto reach_fwd = [&](NodeId n) {
-    if (seen[n] == stamp ||
-        (ws_.sees_goal[n] && !touches(g_.node(n).point(), t_, n == v)))
+    if (seen[n] == stamp || (ws_.sees_goal[n] && !touches(g_.node(n).point(), t_, n == v)))
       return apart = false;
     seen[n] = fstamp;
     fwd.push_back(n);
@@ -287,8 +285,8 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
   return kInf;
 }
 
-double Search::accept_witness(uint32_t id, double value, size_t at,
-                              std::vector<NodeId> conflicts, bool& exact) {
+double Search::accept_witness(uint32_t id, double value, size_t at, std::vector<NodeId> conflicts,
+                              bool& exact) {
   auto& pool = ws_.witness_pool;
   if (conflicts.size() < kConflicts &&
       (!conflicts.empty() ||

@@ -31,8 +31,9 @@ void Search::connect() {
   // along the way, found steadily, and bounds cost more than the expansions they save (on a
   // 1024^2 street map at K=320, 2-5x more): the bound waits 4x the usual count there.
   const bool far = map_length(s_, t_) >= kFarApart;
-  bound_after_ = far ? opt_.simple_bound_after * kFarBoundFactor
-                      : sees_directly_ ? 0 : opt_.simple_bound_after;
+  bound_after_ = far              ? opt_.simple_bound_after * kFarBoundFactor
+                 : sees_directly_ ? 0
+                                  : opt_.simple_bound_after;
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 

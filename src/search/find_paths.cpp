@@ -56,8 +56,7 @@ size_t Search::memory_bytes() const {
          ws_.witness_of.size() * (sizeof(Workspace::Impl::Witness) + 2 * sizeof(void*)) +
          ws_.waited.size() * (sizeof(uint64_t) + 3 * sizeof(void*)) +
          (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
-         (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) +
-         ws_.node_dist.bytes() +
+         (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) + ws_.node_dist.bytes() +
          ws_.conflict_states.size() * sizeof(Workspace::Impl::ConflictState) +
          ws_.conflict_heads.bytes() +
          ws_.conflicts_of.size() * (kConflicts * sizeof(NodeId) + 6 * sizeof(void*)) +

@@ -207,8 +207,8 @@ class Search {
   // (Not inlined: it is rare, and inlined it would crowd simple_bound's own hot loop.)
   template <class Blocked, class Touches, class Separated>
   [[gnu::noinline]] double conflict_search(uint32_t id, double floor, uint64_t budget, bool& exact,
-                         const std::vector<NodeId>& conflicts, Blocked& blocked,
-                         Touches& touches, Separated& separated);
+                                           const std::vector<NodeId>& conflicts, Blocked& blocked,
+                                           Touches& touches, Separated& separated);
   // The first steps of every continuation of partial path pp, for simple_bound's searches:
   // seed(edge, cost, key) for its own edge, or for a start segment seed(kGoal, ...) for
   // finishing at once and seed(y, ...) for each edge of the start's taut range at v whose
@@ -300,8 +300,7 @@ class Search {
   void push_batch(EdgeId e, uint64_t floor) {
     const EdgeId r = g_.reverse(e);
     if (g_.succ_begin(r) == g_.succ_end(r)) return;  // nothing continues along e
-    const uint64_t key =
-        RadixHeap::key_of(ws_.h.h(e) + g_.length(e) + from_start(g_.target(r)));
+    const uint64_t key = RadixHeap::key_of(ws_.h.h(e) + g_.length(e) + from_start(g_.target(r)));
     ws_.backward.push(std::max(key, floor), e | kBatch);
   }
   // Every edge not settled has key h + |start w| at least this.
@@ -325,8 +324,8 @@ class Search {
   // min_obstacle_cells: the words without the small obstacles, and those of the paths kept.
   std::unique_ptr<HomotopyWords> merge_;
   std::set<HomotopyWords::Word> merged_;
-  uint64_t bound_after_ = 0;         // simple_bound_after, or 0 when the start sees the goal
-  uint32_t ticks_ = 0;               // stop_now calls, for the clock check
+  uint64_t bound_after_ = 0;  // simple_bound_after, or 0 when the start sees the goal
+  uint32_t ticks_ = 0;        // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
   const size_t arena_cap_ = std::min<size_t>(
       opt_.budget.max_partial_paths ? opt_.budget.max_partial_paths : kGoal - 1, kGoal - 1);
