@@ -74,9 +74,9 @@ struct QueryOptions {
   SearchKind search = SearchKind::best;
   Budget budget;  ///< time, memory, cancellation (taut/budget.hpp: the same defaults everywhere)
   /// best: the simplicity-aware bound (docs/search.md) is tried on partial paths taken after
-  /// this many expansions without a new path; from the first one when the start sees the goal
-  /// less than 32 cells away, and after 4x this many when start and goal are 32 cells apart or
-  /// more. 0 tries it on every one. A tuning knob: the answer is the same for every value.
+  /// this many expansions without a new path (from the first one when the start sees the goal);
+  /// once two paths are found, 4x this many when start and goal are 32 cells apart or more.
+  /// 0 tries it on every one. A tuning knob: the answer is the same for every value.
   uint64_t simple_bound_after = 64;
   /// best: a partial path whose edge the heuristic has not settled waits at most this many
   /// edges of the heuristic's search before its simplicity-aware bound is tried (4x more at each

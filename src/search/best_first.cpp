@@ -132,6 +132,13 @@ void Search::best_first() {
     }
     if (ws_.arena[top].vertex == kGoal) {
       record(top);
+      // Far apart, once a second class is found, the other classes are detours around the
+      // obstacles along the way, found steadily, and bounds cost more than the expansions they
+      // save (on a 1024^2 street map at K=320, 2-5x more): the bound waits 4x the usual count.
+      // Before (whether a second class exists at all), it does not: a proof that none does
+      // needs the bounds early.
+      if (res_.paths.size() == 2 && map_length(s_, t_) >= kFarApart)
+        bound_after_ = opt_.simple_bound_after * kFarBoundFactor;
       expansions_at_path_ = res_.stats.expansions;
       ladder_ = 0;
       if (res_.paths.size() >= want_) {

@@ -26,14 +26,10 @@ void Search::connect() {
   collect(t_, ws_.goal_nodes);
   for (NodeId v : ws_.goal_nodes) ws_.sees_goal[v] = 1;
   sees_directly_ = g_.line_of_sight().legal(s_, t_);
-  // When the start sees the goal nearby, every other class loops back to it: the bound is tried
-  // from the first expansion. Far apart, the other classes are detours around the obstacles
-  // along the way, found steadily, and bounds cost more than the expansions they save (on a
-  // 1024^2 street map at K=320, 2-5x more): the bound waits 4x the usual count there.
-  const bool far = map_length(s_, t_) >= kFarApart;
-  bound_after_ = far              ? opt_.simple_bound_after * kFarBoundFactor
-                 : sees_directly_ ? 0
-                                  : opt_.simple_bound_after;
+  // When the start sees the goal, every other class loops back to it: the bound is tried from
+  // the first expansion. Far apart, once a second class is found (best_first), the bound waits
+  // 4x the usual count.
+  bound_after_ = sees_directly_ ? 0 : opt_.simple_bound_after;
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 
