@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "angle_order.hpp"
+#include "visibility_impl.hpp"
 
 namespace taut {
 

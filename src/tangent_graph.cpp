@@ -2,6 +2,7 @@
 #include "taut/tangent_graph.hpp"
 
 #include "angle_order.hpp"
+#include "visibility_impl.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "search/search_impl.hpp"
+#include "visibility_impl.hpp"
 
 namespace taut::detail {
 
