@@ -190,6 +190,19 @@ class GraphUpdater {
   // Returns the deltas it copied by (empty: it copied everything; a null entry: nothing).
   static std::vector<const UpdateDelta*> sync_edges(TangentGraph& g, const TangentGraph& old);
   static void reserve_edges(TangentGraph& g, size_t slots);
+  // The first edge of [lo, hi), a run of h's list around pu in `order`, whose direction from pu
+  // is not before d: where an edge of direction d is, or would go (a binary search).
+  static EdgeId list_position(const TangentGraph& h, const AngleLess& order, Point pu, Point d,
+                              EdgeId lo, EdgeId hi) {
+    while (lo < hi) {
+      const EdgeId m = lo + (hi - lo) / 2;
+      if (order.list_less(h.nodes_[h.targets_[m]].point() - pu, d))
+        lo = m + 1;
+      else
+        hi = m;
+    }
+    return lo;
+  }
 };
 
 void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, const Grid& grid,
@@ -758,16 +771,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       // are added to a long list), then the old list with them merged in.
       at.clear();
       for (const NodeId w : extra) {
-        const Point d = g.nodes_[w].point() - pu;
-        EdgeId lo = at.empty() ? b0 : at.back(), hi = b1;
-        while (lo < hi) {
-          const EdgeId m = lo + (hi - lo) / 2;
-          if (order.list_less(old.nodes_[old.targets_[m]].point() - pu, d))
-            lo = m + 1;
-          else
-            hi = m;
-        }
-        at.push_back(lo);
+        at.push_back(list_position(old, order, pu, g.nodes_[w].point() - pu,
+                                   at.empty() ? b0 : at.back(), b1));
       }
       for (EdgeId e = b0; e < b1; ++e) {
         while (x < extra.size() && at[x] == e) {
@@ -936,14 +941,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
       const Point pu = g.nodes_[u].point(), d = pv - pu;
       const AngleLess order{-g.nodes_[u].quadrant.dir()};
-      EdgeId lo = g.offsets_[u], hi = g.ends_[u];
-      while (lo < hi) {
-        const EdgeId mid = lo + (hi - lo) / 2;
-        if (order.list_less(g.nodes_[g.targets_[mid]].point() - pu, d))
-          lo = mid + 1;
-        else
-          hi = mid;
-      }
+      const EdgeId lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
       if (lo >= g.ends_[u] || g.targets_[lo] != v)
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
