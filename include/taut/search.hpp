@@ -138,7 +138,8 @@ class Workspace {
 
 /// Finds up to options.k paths from the centre of `start` to the centre of `goal`.
 /// Throws std::invalid_argument when a cell is outside the map or blocked, or an option is
-/// out of range (k < 1 without unlimited_k, unlimited_k without max_length_ratio).
+/// out of range (k < 1 without unlimited_k, unlimited_k without max_length_ratio), and
+/// std::length_error for a graph of 2^31 directed edge slots or more.
 QueryResult find_paths(const TangentGraph& graph, Cell start, Cell goal,
                        const QueryOptions& options, Workspace& workspace);
 /// The same with a temporary workspace.
