@@ -107,9 +107,9 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     if (t == BoundScratch::untested) {
       const NodeId to = g_.target(y);
       t = touches(a, g_.node(to).point(), from == v) ? BoundScratch::touches : BoundScratch::clear;
+      // (Only y's own answer is kept: writing the reverse's too, a slot far away, cost a cache
+      // miss more often than the reverse was asked.)
       sc.set_touch(y, t);
-      // The test is symmetric but for the exception at v: the reverse edge has the same answer.
-      if (from != v && to != v) sc.set_touch(g_.reverse(y), t);
     }
     return t == BoundScratch::touches;
   };
@@ -265,18 +265,18 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
         }
       }
     }
-    for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
+    for_live(b, g_.succ_begin(x), g_.succ_end(x), [&](EdgeId y) {
       const double cost = cost_x + g_.length(y);
-      if (cost >= sc.cost(y)) continue;
+      if (cost >= sc.cost(y)) return;
       const double hy = best_h(y, g_.target(y));
-      if (hy == kInf) continue;
+      if (hy == kInf || cost + hy >= goal_cost) return;  // (never taken before the goal)
       if (blocked(y, b, pb)) {
         walls.push_back(y);
-        continue;
+        return;
       }
       sc.set_cost(y, cost, x);
       open.push(RadixHeap::key_of(cost + hy), y);
-    }
+    });
   }
   // Every taut continuation from e stays among the edges taken, or meets a wall or a finish
   // that touches the path (an edge with h infinite has no continuation at all): kept for
@@ -417,20 +417,20 @@ double Search::conflict_search(uint32_t id, double floor, uint64_t budget, bool&
         open.push(RadixHeap::key_of(cost), kGoal);
       }
     }
-    for (EdgeId y = g_.succ_begin(x); y < g_.succ_end(x); ++y) {
+    for_live(b, g_.succ_begin(x), g_.succ_end(x), [&](EdgeId y) {
       const NodeId w = g_.target(y);
       const uint32_t bw = bit(w);
-      if (m & bw) continue;
+      if (m & bw) return;
       const double cost = cost_x + g_.length(y);
       const double hy = best_h(y, w);
-      if (hy == kInf || blocked(y, b, pb)) continue;
+      if (hy == kInf || blocked(y, b, pb)) return;
       const uint32_t sy = state(y, m | bw);
-      if (cost >= states[sy].cost) continue;
+      if (cost >= states[sy].cost) return;
       states[sy].cost = cost;
       states[sy].pred = sx;
       states[sy].expanded = false;
       open.push(RadixHeap::key_of(cost + hy), sy);
-    }
+    });
   }
   return kInf;
 }

@@ -38,6 +38,9 @@ void Search::connect() {
   // advances on demand; the length bound needs the optimum first, so with it the search runs to
   // the end.
   ws_.node_dist.reset(g_.node_count());
+  ws_.node_live.reset(g_.node_count());
+  if (ws_.live_bits.size() < g_.edge_slots() / 64 + 1)
+    ws_.live_bits.resize(g_.edge_slots() / 64 + 1);
   RadixHeap& pq = ws_.backward;
   pq.clear();
   if (opt_.search == SearchKind::best || c_.max_length_ratio > 0) {

@@ -31,22 +31,28 @@ void Search::expand(uint32_t id, bool lazy, Emit&& emit) {
     b = g_.succ_begin(pp.in_edge);
     e = g_.succ_end(pp.in_edge);
   }
-  for (EdgeId f = b; f < e; ++f) {
+  auto along = [&](EdgeId f) {
     const NodeId w = g_.target(f);
     const double hw = h_of(f, w);
-    if (hw == kInf) continue;
+    if (hw == kInf) return;
     const double gw = pp.g + g_.length(f);
-    if (gw + hw > bound_) continue;
+    if (gw + hw > bound_) return;
     const Point pw = g_.node(w).point();
     if constexpr (kConstrained)
-      if (!turn_allowed(prev, pv, pw) || !segment_allowed(pv, pw)) continue;
-    if (!simple(pw)) continue;
+      if (!turn_allowed(prev, pv, pw) || !segment_allowed(pv, pw)) return;
+    if (!simple(pw)) return;
     const uint32_t child = add(id, pp.depth + 1, w, f, gw, pw);
     if (kConstrained && c_.partial) {
       load_chain(child);
-      if (!c_.partial(ws_.chain, gw)) continue;
+      if (!c_.partial(ws_.chain, gw)) return;
     }
     emit(child, gw + hw);
+  };
+  // Best-first's h is infinite on dead ends: only the edges that can continue are looked at.
+  if (opt_.search == SearchKind::best) {
+    for_live(v, b, e, along);
+  } else {
+    for (EdgeId f = b; f < e; ++f) along(f);
   }
   // Finishing at the goal; the path may also continue past v (handled above).
   if (ws_.sees_goal[v] && taut_turn(prev, pv, t_, qv)) {

@@ -57,6 +57,7 @@ size_t Search::memory_bytes() const {
          ws_.waited.size() * (sizeof(uint64_t) + 3 * sizeof(void*)) +
          (ws_.sees_goal.size() + ws_.bound_node_seen.size() * sizeof(uint32_t)) +
          (ws_.bound_back.size() + ws_.bound_fwd.size()) * sizeof(NodeId) + ws_.node_dist.bytes() +
+         ws_.node_live.bytes() + ws_.live_bits.size() * sizeof(uint64_t) +
          ws_.conflict_states.size() * sizeof(Workspace::Impl::ConflictState) +
          ws_.conflict_heads.bytes() +
          ws_.conflicts_of.size() * (kConflicts * sizeof(NodeId) + 6 * sizeof(void*)) +

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -95,6 +96,11 @@ struct Workspace::Impl {
   std::vector<uint32_t> bound_node_seen;
   uint32_t bound_node_stamp = 0;
   detail::StampedArray<detail::NodeDistances> node_dist;
+  // One bit per directed edge slot: the edge can continue (it has a taut successor, or its
+  // target sees the goal). A node's bits are written the first time a query asks for them
+  // (node_live has the query's stamp then); the rest are stale and never read.
+  std::vector<uint64_t> live_bits;
+  detail::StampedArray<detail::NodeStamp> node_live;
   std::vector<NodeId> bound_back, bound_fwd;
   // Dead regions: when a bound's A* runs out, the edges it took (sorted), the edges it could not
   // take because they touch the path (walls), and the edges it took whose finish at the goal
@@ -276,6 +282,43 @@ class Search {
   [[gnu::always_inline]] inline double h_of(EdgeId e, NodeId w) const;
   // h_of of best-first (the simplicity-aware bound is best-first's only).
   [[gnu::always_inline]] inline double best_h(EdgeId e, NodeId w) const;
+  // Calls f(y) for each edge y in [b, e) of node w's list that can continue (not a dead_end),
+  // in order: the bits of w's list are derived once a query, and the dead ends, most of a
+  // range on a street map, cost a bit each.
+  template <class F>
+  [[gnu::always_inline]] void for_live(NodeId w, EdgeId b, EdgeId e, F&& f) {
+    if (b >= e) return;
+    const uint64_t* bits = live_bits_of(w);
+    const size_t last = (e - 1) >> 6;
+    for (size_t i = b >> 6; i <= last; ++i) {
+      uint64_t m = bits[i];
+      if (i == b >> 6) m &= ~uint64_t{0} << (b & 63);
+      if (i == last) m &= ~uint64_t{0} >> (63 - ((e - 1) & 63));
+      for (; m; m &= m - 1) f(EdgeId(i << 6) + EdgeId(std::countr_zero(m)));
+    }
+  }
+  const uint64_t* live_bits_of(NodeId w) {
+    NodeStamp& k = ws_.node_live[w];
+    if (k.stamp != ws_.node_live.stamp()) {
+      k.stamp = ws_.node_live.stamp();
+      uint64_t* bits = ws_.live_bits.data();
+      for (EdgeId y = g_.first_edge(w); y < g_.end_edge(w); ++y) {
+        const uint64_t bit = uint64_t{1} << (y & 63);
+        if (dead_end(y, g_.target(y)))
+          bits[y >> 6] &= ~bit;
+        else
+          bits[y >> 6] |= bit;
+      }
+    }
+    return ws_.live_bits.data();
+  }
+  // Edge e into w has no taut successor and w does not see the goal: no continuation, so h is
+  // infinite. Tested before the per-edge arrays are read: most successors of a bound's step on
+  // a street map are such dead ends, and the two words of succ_ and the byte of sees_goal are
+  // in cache where e's heuristic and scratch entries are not.
+  [[gnu::always_inline]] bool dead_end(EdgeId e, NodeId w) const {
+    return g_.succ_begin(e) == g_.succ_end(e) && !ws_.sees_goal[w];
+  }
   double straight_h(NodeId w) const { return dist(w).to_goal; }
   [[gnu::always_inline]] double from_start(NodeId w) const { return dist(w).from_start; }
   // |start w| and |w goal|, computed once a query.
@@ -374,6 +417,7 @@ inline double Search::h_of(EdgeId e, NodeId w) const {
 }
 
 inline double Search::best_h(EdgeId e, NodeId w) const {
+  if (dead_end(e, w)) return kInf;
   if (ws_.h.settled(e)) return ws_.h.h(e);
   // Not taken yet: at least the frontier less |start w|, and at least the straight line;
   // infinite once the search is over, or for a dead end: no taut successor and no taut turn to

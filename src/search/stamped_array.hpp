@@ -133,6 +133,11 @@ class BoundScratch {
   StampedArray<Slot> a_;
 };
 
+// Per node, for one query: whether a per-query value of it has been derived.
+struct NodeStamp {
+  uint32_t stamp;
+};
+
 // Per node, for one query: its distances from the start and to the goal.
 struct NodeDistances {
   double from_start, to_goal;
