@@ -225,11 +225,24 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
     if (stopped_ || r == kInf || !ex) return r;
     return accept_witness(id, r, at, conflicts, exact);
   }
-  for (uint64_t pops = 0; !open.empty(); ++pops) {
+  for (uint64_t pops = 0;; ++pops) {
     // (separated(pops), written out: the loop is hot.)
     if (apart && pops >= kBoundBudget && (!back_step() || (apart && !fwd_step()))) return kInf;
     if ((pops & 63) == 63 && stop_now()) return floor;
-    const RadixHeap::Entry top = open.pop();
+    // The next entry. Edges are queued before their segments are tested against the path (most
+    // queued ones are never taken) and tested when they come out: one that touches it is a
+    // wall, set aside without counting as a step. Seeds (no edge before) were tested already.
+    RadixHeap::Entry top{};
+    bool next = false;
+    while (!next && !open.empty()) {
+      top = open.pop();
+      next = top.id == kGoal || sc.pred(top.id) == kNone;
+      if (next) break;
+      const NodeId from = g_.target(sc.pred(top.id));
+      next = !blocked(top.id, from, g_.node(from).point());
+      if (!next) walls.push_back(top.id);
+    }
+    if (!next) break;
     // Every key left is at least this one. Stop early only with a raise in hand.
     const double f = RadixHeap::value_of(top.key);
     if (pops >= budget && f > floor) return f;
@@ -270,7 +283,7 @@ double Search::simple_bound(uint32_t id, double floor, uint64_t budget, bool& ex
       if (cost >= sc.cost(y)) return;
       const double hy = best_h(y, g_.target(y));
       if (hy == kInf || cost + hy >= goal_cost) return;  // (never taken before the goal)
-      if (blocked(y, b, pb)) {
+      if (sc.touch(y) == BoundScratch::touches) {  // known already (here or by a search beside)
         walls.push_back(y);
         return;
       }
