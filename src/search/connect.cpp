@@ -31,6 +31,11 @@ void Search::connect() {
   // the first expansion. Far apart, once a second class is found (best_first), the bound waits
   // 4x the usual count.
   bound_after_ = sees_directly_ ? 0 : opt_.simple_bound_after;
+  // A bound's first budget in edges taken: kBoundBudget on a graph of up to kSparseDegree edges
+  // a corner, less in proportion on a denser one, where each edge taken looks at more
+  // successors (the 1024 x 1024 street maps, 40-44 edges a corner: 46-51).
+  const double degree = double(g_.edge_count()) / double(std::max<size_t>(1, g_.node_count()));
+  first_budget_ = uint64_t(double(kBoundBudget) * kSparseDegree / std::max(kSparseDegree, degree));
   res_.stats.start_neighbours = ws_.start_nodes.size();
   res_.stats.goal_neighbours = ws_.goal_nodes.size();
 

@@ -27,6 +27,9 @@ constexpr uint32_t kLongContinuation = 4096;
 // The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
 // it stops with a raise in hand.
 constexpr uint64_t kBoundBudget = 256;
+// Its first budget is kBoundBudget on graphs of up to this many edges a corner on average, less
+// in proportion on denser ones (search/connect.cpp).
+constexpr double kSparseDegree = 8;
 // Start and goal at least this far apart (in cells) count as far apart: once the search has found
 // two classes, the simplicity-aware bound waits for kFarBoundFactor times simple_bound_after
 // expansions, whether or not the start sees the goal (search/best_first.cpp).

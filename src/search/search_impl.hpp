@@ -223,8 +223,8 @@ class Search {
   void seed_continuations(const PartialPath& pp, Blocked& blocked, Seed&& seed);
   void remember_dead_region();
   // The budget of a bound tried at `level` (4x more a level), and a path's level after it.
-  static uint64_t bound_budget(uint32_t level) {
-    return kBoundBudget << (2 * std::min<uint32_t>(level, 20));
+  uint64_t bound_budget(uint32_t level) const {
+    return first_budget_ << (2 * std::min<uint32_t>(level, 20));
   }
   static uint32_t level_after(bool exact, uint32_t level) {
     return exact ? kExact : std::min<uint32_t>(level + 1, kOneDeadChild - 1);
@@ -367,8 +367,9 @@ class Search {
   // min_obstacle_cells: the words without the small obstacles, and those of the paths kept.
   std::unique_ptr<HomotopyWords> merge_;
   std::set<HomotopyWords::Word> merged_;
-  uint64_t bound_after_ = 0;  // simple_bound_after, or 0 when the start sees the goal
-  uint32_t ticks_ = 0;        // stop_now calls, for the clock check
+  uint64_t first_budget_ = kBoundBudget;  // bound_budget(0), set by connect()
+  uint64_t bound_after_ = 0;              // simple_bound_after, or 0 when the start sees the goal
+  uint32_t ticks_ = 0;                    // stop_now calls, for the clock check
   // Arena indices are 32-bit (two values are reserved): a larger cap is clamped to that.
   const size_t arena_cap_ = std::min<size_t>(
       opt_.budget.max_partial_paths ? opt_.budget.max_partial_paths : kGoal - 1, kGoal - 1);
