@@ -151,6 +151,157 @@ bool still_legal_shallow(const BitPlane& cells, const BitPlane& vertices, Point 
   return true;
 }
 
+// Calls visit(i) for every vertex i in [i0, i1] of vertex row j of `cells` (a plane of cells,
+// its margin included) with exactly one of its four cells set: the convex corners of that row.
+template <class Visit>
+void for_corners_in_row(const BitPlane& cells, int j, int i0, int i1, Visit&& visit) {
+  if (i0 > i1) return;
+  const uint64_t* up = cells.row_words(j - 1);
+  const uint64_t* dn = cells.row_words(j);
+  const size_t stride = cells.stride();
+  // Bit t of word k holds cell 64k + t - 1: of vertex i = 64k + t, cell i - 1 is bit t of the
+  // word, cell i bit t + 1.
+  for (int k = i0 >> 6, last = i1 >> 6; k <= last; ++k) {
+    const uint64_t a = up[k], c = dn[k];
+    const bool more = size_t(k) + 1 < stride;
+    const uint64_t b = (a >> 1) | (more ? up[k + 1] << 63 : 0);
+    const uint64_t d = (c >> 1) | (more ? dn[k + 1] << 63 : 0);
+    // One or three set: odd; three fill one of the pairs (a, b), (c, d).
+    uint64_t m = (a ^ b ^ c ^ d) & ~(a & b) & ~(c & d);
+    if (k == i0 >> 6) m &= ~uint64_t{0} << (i0 & 63);
+    if (k == last && (i1 & 63) != 63) m &= (uint64_t{1} << ((i1 & 63) + 1)) - 1;
+    for (; m; m &= m - 1) visit(64 * k + std::countr_zero(m));
+  }
+}
+
+// The length, in cells, of the pieces an area's sides are cut into for scan_from_piece: the
+// longer, the fewer scans but the more corners each may report (8 did best on the London maps,
+// with 2 to 32 tried).
+constexpr int kPiece = 8;
+
+// Scratch memory of scan_from_piece.
+struct PieceScan {
+  using Slope = VisibilityScanner::Slope;
+  struct Interval {
+    Slope lo, hi;  // closed; hi.den == 0: +infinity, left out
+  };
+  std::vector<Interval> cur, next;
+  std::vector<std::pair<int, int>> runs;  // a band's blocked runs, frame cells [first, second)
+};
+
+// The convex corners that may see a point of a piece of a grid line: calls visit(i, j, x0, x1)
+// for (at least) every convex corner (i, j) of `cells`' plane (vertex i of vertex row j, strictly
+// on the side dir_y of line js: rows js, js + 1, ... when dir_y > 0, js - 1, js - 2, ... else)
+// that sees a point p of the piece [a, b] x {2 js} (doubled coordinates) with the segment from
+// it to p, p left out, legal, when the segment's x grows away from the line (dir_x > 0) or falls
+// (dir_x < 0) (both include the perpendicular), with such a p in [x0, x1] (a part of the piece).
+// A corner may be visited more than once, each time with a part of the piece.
+//
+// The scan is VisibilityScanner's band by band walk from a piece instead of a point: a line
+// leaves the piece at x0 in [a, b] with slope s = dx / dy >= 0 (x mirrored when dir_x < 0), and
+// the set of slopes s kept is that of the lines some x0 may still have free. A blocked run of
+// cells [e0, e1) in the band between distances yn and yf = yn + 2 from the line meets the line
+// from x0 in its interior when (2 e0 - x0) / yf < s < (2 e1 - x0) / yn, so it meets those from
+// every x0 in [a, b] when (2 e0 - a) / yf < s < (2 e1 - b) / yn: that open interval of slopes is
+// removed (the scan remembers slopes, not (x0, s) pairs, so a slope stays while every run seen
+// spares some x0 of it: more corners than see the piece, never fewer). Blocked vertices and edges
+// between blocked cells are not looked at (they remove no slope of every x0): again more, not
+// fewer. The corners reported on a band's far line are those between the lowest line of an
+// interval (from a) and its highest (from b). Outside the map counts as one endless run.
+template <class Visit>
+void scan_from_piece(const BitPlane& cells, int js, int dir_y, int64_t a, int64_t b, int dir_x,
+                     PieceScan::Interval start, PieceScan& s, Visit&& visit) {
+  using Slope = PieceScan::Slope;
+  using detail::slope_less;
+  const int w = cells.width(), h = cells.height();
+  const int64_t A = dir_x > 0 ? a : 2 * int64_t{w} - b, B = dir_x > 0 ? b : 2 * int64_t{w} - a;
+  constexpr int kEndless = std::numeric_limits<int>::max();
+  auto& cur = s.cur;
+  auto& next = s.next;
+  auto& runs = s.runs;
+  cur.assign(1, start);
+  // Removes the open slope interval (lo, hi) from the last interval in `next`, splitting it.
+  const auto remove_open = [&next](Slope lo, Slope hi) {
+    if (next.empty()) return;
+    const PieceScan::Interval iv = next.back();
+    if (!(slope_less(lo, iv.hi) && slope_less(iv.lo, hi))) return;
+    next.pop_back();
+    if (!slope_less(lo, iv.lo)) next.push_back({iv.lo, lo});
+    if (iv.hi.den != 0 ? !slope_less(iv.hi, hi) : hi.den != 0) next.push_back({hi, iv.hi});
+  };
+  for (int k = 0; !cur.empty(); ++k) {
+    const int r = dir_y > 0 ? js + k : js - 1 - k;  // the band's row of cells
+    if (r < 0 || r >= h) break;
+    const int jf = dir_y > 0 ? r + 1 : r;  // its far line
+    const int64_t yn = 2 * int64_t{k}, yf = yn + 2;
+    next.clear();
+    for (const PieceScan::Interval& iv : cur) {
+      // The frame's cells that lines of the interval cross in the band.
+      const int64_t c0 = floor_div(A * iv.lo.den + iv.lo.num * yn, 2 * iv.lo.den);
+      const int64_t c1 =
+          iv.hi.den == 0 ? w : ceil_div(B * iv.hi.den + iv.hi.num * yf, 2 * iv.hi.den) - 1;
+      next.push_back(iv);
+      runs.clear();
+      const int f0 = int(std::max<int64_t>(c0, 0)), f1 = int(std::min<int64_t>(c1, w - 1));
+      if (f0 <= f1) {
+        const int p0 = dir_x > 0 ? f0 : w - 1 - f1, p1 = dir_x > 0 ? f1 : w - 1 - f0;
+        for (int c = cells.find_set_in_row(r, p0, p1); c <= p1;) {
+          const int ce = cells.find_clear_in_row(r, c, p1);  // c .. ce - 1 blocked
+          if (dir_x > 0)
+            runs.push_back({c, ce});
+          else
+            runs.push_back({w - ce, w - c});
+          if (ce > p1) break;
+          c = cells.find_set_in_row(r, ce, p1);
+        }
+        if (dir_x < 0) std::reverse(runs.begin(), runs.end());
+      }
+      if (c1 >= w) {  // past the map's side: blocked from there on
+        if (!runs.empty() && runs.back().second == w)
+          runs.back().second = kEndless;
+        else
+          runs.push_back({w, kEndless});
+      }
+      for (const auto& [e0, e1] : runs) {
+        const Slope lo{2 * int64_t{e0} - A, yf};
+        Slope hi{1, 0};
+        if (e1 != kEndless) {
+          const int64_t num = 2 * int64_t{e1} - B;
+          if (yn > 0)
+            hi = {num, yn};
+          else if (num <= 0)
+            continue;  // some x0 lies at or past the run's end
+        }
+        if (slope_less(lo, hi)) remove_open(lo, hi);
+      }
+    }
+    // The corners on the far line between each interval's lowest and highest lines.
+    for (const PieceScan::Interval& iv : next) {
+      const int64_t m0 =
+          std::max<int64_t>(0, ceil_div(A * iv.lo.den + iv.lo.num * yf, 2 * iv.lo.den));
+      const int64_t m1 =
+          iv.hi.den == 0
+              ? w
+              : std::min<int64_t>(w, floor_div(B * iv.hi.den + iv.hi.num * yf, 2 * iv.hi.den));
+      if (m0 > m1) continue;
+      const int q0 = int(dir_x > 0 ? m0 : w - m1), q1 = int(dir_x > 0 ? m1 : w - m0);
+      for_corners_in_row(cells, jf, q0, q1, [&](int i) {
+        // The points x0 of the piece whose line to the corner (at frame x = 2m) has a slope in
+        // the interval: 2m - hi yf <= x0 <= 2m - lo yf (widened to integers).
+        const int64_t x = dir_x > 0 ? 2 * int64_t{i} : 2 * (int64_t{w} - i);
+        const int64_t from =
+            iv.hi.den == 0 ? A : std::max(A, floor_div(x * iv.hi.den - iv.hi.num * yf, iv.hi.den));
+        const int64_t to = std::min(B, ceil_div(x * iv.lo.den - iv.lo.num * yf, iv.lo.den));
+        if (dir_x > 0)
+          visit(i, jf, from, to, iv);
+        else
+          visit(i, jf, 2 * int64_t{w} - to, 2 * int64_t{w} - from, iv);
+      });
+    }
+    std::swap(cur, next);
+  }
+}
+
 }  // namespace
 
 // What an update changed in the edge arrays of the graph it made, against the graph it was
@@ -267,18 +418,30 @@ void GraphUpdater::set_bits(TangentGraph& g, const Grid& grid,
     for (int k = 0; k < 4; ++k)
       frames[k].cells.set(k & 1 ? w - 1 - c.x : c.x, k & 2 ? h - 1 - c.y : c.y, blocked);
   }
-  for (const auto& [c, freed] : changes)
+  // The vertices of the changed cells, each once (a block's inner ones belong to four cells).
+  std::vector<uint64_t> vertices;
+  vertices.reserve(4 * changes.size());
+  for (const auto& change : changes) {
+    const Cell c = change.first;
     for (int vy = c.y; vy <= c.y + 1; ++vy)
-      for (int vx = c.x; vx <= c.x + 1; ++vx) {
-        const bool blocked = grid.is_blocked_vertex(vx, vy), corner = grid.is_convex_corner(vx, vy);
-        los.vertices_.set(vx, vy, blocked);
-        los.vertices_t_.set(vy, vx, blocked);
-        for (int k = 0; k < 4; ++k) {
-          const int mx = k & 1 ? w - vx : vx, my = k & 2 ? h - vy : vy;
-          frames[k].vertices.set(mx, my, blocked);
-          frames[k].corners.set(mx, my, corner);
-        }
-      }
+      for (int vx = c.x; vx <= c.x + 1; ++vx)
+        vertices.push_back(uint64_t(uint32_t(vy)) << 32 | uint32_t(vx));
+  }
+  if (changes.size() > 1) {
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  }
+  for (const uint64_t key : vertices) {
+    const int vx = int(uint32_t(key)), vy = int(key >> 32);
+    const bool blocked = grid.is_blocked_vertex(vx, vy), corner = grid.is_convex_corner(vx, vy);
+    los.vertices_.set(vx, vy, blocked);
+    los.vertices_t_.set(vy, vx, blocked);
+    for (int k = 0; k < 4; ++k) {
+      const int mx = k & 1 ? w - vx : vx, my = k & 2 ? h - vy : vy;
+      frames[k].vertices.set(mx, my, blocked);
+      frames[k].corners.set(mx, my, corner);
+    }
+  }
 }
 
 std::string GraphUpdater::geometry_difference(const TangentGraph& a, const TangentGraph& b) {
@@ -682,13 +845,79 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     scanner.scan_horizontal(pu, 1, visit);
     scanner.scan_horizontal(pu, -1, visit);
   }
-  // The other corners toward each area with freed cells: the edges through it now.
-  const int64_t W2 = 2 * int64_t{grid.width()}, H2 = 2 * int64_t{grid.height()};
+  // The other corners toward each area with freed cells: the edges through it now. Only the
+  // corners that may see the area are scanned, each only toward the parts of the sides it may
+  // see them through and only downward: an edge through the area from u outside first meets the
+  // closed rectangle at a point p of a side whose outer open half-plane holds u, and the segment
+  // from u to p, p left out, is legal in the changed map (outside the closed rectangle the two
+  // maps agree); scan_from_piece, from pieces of each side, visits every such u with a part of
+  // the side holding p (and more). The edge's other end is such a corner too, so each edge is
+  // scanned from one end: the upper one (the left one when it is horizontal).
+  const int64_t W2 = 2 * int64_t{grid.width()};
+  struct Candidate {
+    NodeId u;
+    int64_t lo[4], hi[4];  // per side (above, -, left, right): the hull of its parts
+  };
+  std::vector<Candidate> candidates;
+  std::vector<uint32_t> candidate_of(n, kNone);
+  PieceScan piece_scan;
   for (const Area& a : areas) {
     if (!a.freed) continue;
-    for (NodeId u = 0; u < n; ++u) {
-      if (at_area[u]) continue;
-      ++stats.cone_scans;
+    candidates.clear();
+    // Side k on grid line js, of the cells lo .. hi (columns, or rows when transposed), and the
+    // half-plane beyond it (dir_y): its pieces, each scanned toward falling x (in the transposed
+    // plane: a falling y, the corners above the piece or level with it) and, when both_ways,
+    // toward growing x.
+    const auto side = [&](int k, int js, int dir_y, int lo, int hi, bool both_ways) {
+      const bool transposed = k >= 2;
+      const BitPlane& cells = transposed ? g.los_.cells_t_ : g.los_.cells_;
+      // Corner (i, j) of the plane, seen from the part x0 .. x1 of the piece, toward the line on
+      // side dir_y: its node when it is one outside the areas that an edge through the part
+      // could leave tangentially (sign(dx) * sign(dy) * type <= 0, the same transposed: dy has
+      // the sign -dir_y, dx that of x0 - 2i .. x1 - 2i, one sign unless the part lies across
+      // the corner's column), else -1.
+      const auto end_node = [&](int i, int j, int64_t x0, int64_t x1, int toward) -> int64_t {
+        const int64_t u = transposed ? g.node_at(j, i) : g.node_at(i, j);
+        if (u < 0 || at_area[size_t(u)]) return -1;
+        const int64_t dx0 = x0 - 2 * int64_t{i}, dx1 = x1 - 2 * int64_t{i};
+        if ((dx0 > 0 || dx1 < 0) &&
+            (dx0 > 0 ? 1 : -1) * toward * g.nodes_[size_t(u)].quadrant.type() > 0)
+          return -1;
+        return u;
+      };
+      for (int64_t pa = 2 * int64_t{lo}; pa < 2 * int64_t{hi} + 2; pa += 2 * kPiece) {
+        const int64_t pb = std::min<int64_t>(pa + 2 * kPiece, 2 * int64_t{hi} + 2);
+        for (const int dir_x : {-1, 1}) {
+          if (dir_x > 0 && !both_ways) break;
+          scan_from_piece(cells, js, dir_y, pa, pb, dir_x, {{0, 1}, {1, 0}}, piece_scan,
+                          [&](int i, int j, int64_t x0, int64_t x1, const PieceScan::Interval&) {
+                            const int64_t u = end_node(i, j, x0, x1, -dir_y);
+                            if (u < 0) return;
+                            uint32_t& c = candidate_of[size_t(u)];
+                            if (c == kNone) {
+                              c = uint32_t(candidates.size());
+                              Candidate fresh{NodeId(u), {}, {}};
+                              for (int q = 0; q < 4; ++q) {
+                                fresh.lo[q] = std::numeric_limits<int64_t>::max();
+                                fresh.hi[q] = std::numeric_limits<int64_t>::min();
+                              }
+                              candidates.push_back(fresh);
+                            }
+                            Candidate& cand = candidates[c];
+                            cand.lo[k] = std::min(cand.lo[k], x0);
+                            cand.hi[k] = std::max(cand.hi[k], x1);
+                          });
+        }
+      }
+    };
+    // Each edge is scanned from its upper end (its left one when it is horizontal): that end u
+    // sees the area from above it (through the upper side) or beside it (through the left or
+    // the right side, in a direction whose y does not fall), never through the lower side.
+    side(0, a.y0, -1, a.x0, a.x1, true);
+    side(2, a.x0, -1, a.y0, a.y1, false);     // left, transposed: x is the map's y
+    side(3, a.x1 + 1, 1, a.y0, a.y1, false);  // right
+    for (const Candidate& cand : candidates) {
+      const NodeId u = cand.u;
       const Node& nu = g.nodes_[u];
       const Point pu = nu.point();
       const auto visit = [&](int vx, int vy) {
@@ -702,27 +931,40 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         added.push_back({NodeId(w), u});
         touched[u] = touched[size_t(w)] = 1;
       };
-      const int t = nu.quadrant.type();
-      for (const int sy : {1, -1}) {
-        const int sx = -t * sy;  // the side quadrants (-t, +1) and (t, -1)
-        // The area and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
-        const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = sy > 0 ? pu.y : H2 - pu.y;
-        const int64_t ax0 = sx > 0 ? a.X0() : W2 - a.X1(), ax1 = sx > 0 ? a.X1() : W2 - a.X0();
-        const int64_t ay0 = sy > 0 ? a.Y0() : H2 - a.Y1(), ay1 = sy > 0 ? a.Y1() : H2 - a.Y0();
-        if (ay1 <= y0 || ax1 < x0) continue;  // no point of the area in this quadrant
-        // Slopes dx/dy over the area's part in the quadrant: smallest at the least dx and the
+      // The box around the parts of the sides (doubled coordinates): the directions from u to
+      // it hold every edge through the area that u may have.
+      int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
+      int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
+      for (int k = 0; k < 4; ++k) {
+        if (cand.lo[k] > cand.hi[k]) continue;
+        const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
+        const int64_t x1 = k < 2 ? cand.hi[k] : x0;
+        const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
+        const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
+        bx0 = std::min(bx0, x0);
+        bx1 = std::max(bx1, x1);
+        by0 = std::min(by0, y0);
+        by1 = std::max(by1, y1);
+      }
+      ++stats.cone_scans;
+      // Downward only: the side quadrant (-t, +1) (the other downward one is not tangent at u),
+      // and the ray to the right.
+      const int sx = -nu.quadrant.type();
+      // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
+      const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
+      const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
+      if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
+        // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx and the
         // largest dy, largest at the largest dx and the least dy (infinite at dy = 0).
-        const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), ay1 - y0};
-        const VisibilityScanner::Slope hi = ay0 - y0 <= 0
+        const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
+        const VisibilityScanner::Slope hi = by0 - y0 <= 0
                                                 ? VisibilityScanner::Slope{1, 0}
-                                                : VisibilityScanner::Slope{ax1 - x0, ay0 - y0};
-        scanner.scan_cone(pu, sx, sy, lo, hi, buf, visit);
+                                                : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
+        scanner.scan_cone(pu, sx, 1, lo, hi, buf, visit);
       }
-      if (pu.y >= a.Y0() && pu.y <= a.Y1()) {
-        if (a.X1() > pu.x) scanner.scan_horizontal(pu, 1, visit);
-        if (a.X0() < pu.x) scanner.scan_horizontal(pu, -1, visit);
-      }
+      if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
     }
+    for (const Candidate& cand : candidates) candidate_of[cand.u] = kNone;
   }
 
   // ---- the new lists of the touched nodes; unchanged ones are not "changed" ----
