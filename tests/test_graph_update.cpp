@@ -133,6 +133,80 @@ TEST(GraphUpdate, HoleInAWallOpensEdgesThroughIt) {
   EXPECT_GT(after.edge_count(), before.edge_count());
 }
 
+TEST(GraphUpdate, FreeingFindsEdgesThroughTheAreaInEveryDirection) {
+  // Edges through a freed cell or block: along its row (horizontal), its column (vertical),
+  // diagonally through its corners, between corners on the same side of it, from corners beside
+  // it and level with it; the area at the border and at pinches. Only the corners that may see
+  // the area are scanned toward it (fewer than all).
+  const std::vector<std::vector<std::string>> maps = {
+      {"..........", ".@......@.", "..........", ".@..@@..@.", "..........", ".@......@.",
+       ".........."},
+      {"@.........", ".@......@.", "..@....@..", "...@@@@...", "..@....@..", ".@......@.",
+       "@........."},
+      {"....@.....", "....@.....", "@@@@@@@@@@", "....@.....", "....@....."},
+      {"..@..", ".@.@.", "@...@", ".@.@.", "..@.."},
+      {"@@@@@@@@", "@......@", "@.@@@@.@", "@......@", "@@@@@@@@"},
+  };
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const Grid g = test::grid_from_rows(maps[m]);
+    const TangentGraph before = TangentGraph::build(g);
+    // Every blocked cell freed on its own, and every blocked 2 x 2, 3 x 1 and 1 x 3 block.
+    for (const auto& [bw, bh] : std::vector<std::pair<int, int>>{{1, 1}, {2, 2}, {3, 1}, {1, 3}})
+      for (int y = 0; y + bh <= g.height(); ++y)
+        for (int x = 0; x + bw <= g.width(); ++x) {
+          std::vector<Cell> freed;
+          for (int yy = y; yy < y + bh; ++yy)
+            for (int xx = x; xx < x + bw; ++xx)
+              if (g.blocked(xx, yy)) freed.push_back({xx, yy});
+          if (freed.empty()) continue;
+          const TangentGraph after = update_graph(before, {}, freed);
+          expect_equal(after, after.grid(),
+                       "map " + std::to_string(m) + ", " + std::to_string(bw) + "x" +
+                           std::to_string(bh) + " at (" + std::to_string(x) + ", " +
+                           std::to_string(y) + ")");
+          if (HasFatalFailure()) return;
+          // And blocked again: the graph before.
+          EXPECT_TRUE(graph_difference(update_graph(after, freed, {}), before).empty());
+        }
+  }
+  // On a larger random map, a freed cell is cone-scanned from a few corners, not from all.
+  const TangentGraph big = TangentGraph::build(test::random_grid(80, 60, 0.25, 5));
+  for (int y = 20; y < 40; ++y)
+    for (int x = 30; x < 50; ++x)
+      if (big.grid().blocked(x, y)) {
+        UpdateStats stats;
+        const std::vector<Cell> one{{x, y}};
+        const TangentGraph after = update_graph(big, {}, one, &stats);
+        expect_equal(after, after.grid(), "a cell of the random map");
+        EXPECT_LT(stats.cone_scans, big.node_count() / 4);
+        return;
+      }
+}
+
+TEST(GraphUpdate, LargeFreedBlocksOnLargerMaps) {
+  // Blocks wider than the pieces the freed areas' sides are cut into (8 cells), freed and
+  // blocked on random maps of 40 to 72 cells a side, at the border too.
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed * 31);
+    const int w = 40 + int(rng() % 33), h = 40 + int(rng() % 33);
+    TangentGraph g = TangentGraph::build(test::random_grid(w, h, 0.1 + 0.05 * (seed % 4), seed));
+    for (int step = 0; step < 8; ++step) {
+      const int bw = 1 + int(rng() % 30), bh = 1 + int(rng() % 30);
+      int x0 = int(rng() % unsigned(w - bw + 1)), y0 = int(rng() % unsigned(h - bh + 1));
+      if (step % 4 == 3) x0 = 0;  // at the border
+      if (step % 4 == 2) y0 = h - bh;
+      std::vector<Cell> blocked, freed;
+      const bool block = step % 2 == 1;
+      for (int y = y0; y < y0 + bh; ++y)
+        for (int x = x0; x < x0 + bw; ++x)
+          if (g.grid().blocked(x, y) != block) (block ? blocked : freed).push_back({x, y});
+      g = update_graph(g, blocked, freed);
+      expect_equal(g, g.grid(), "seed " + std::to_string(seed) + " step " + std::to_string(step));
+      if (HasFatalFailure()) return;
+    }
+  }
+}
+
 TEST(GraphUpdate, OldGraphIsLeftAsItWas) {
   const Grid g = test::random_grid(30, 20, 0.2, 7);
   const TangentGraph before = TangentGraph::build(g);
