@@ -1093,8 +1093,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       const NodeId v = flat[i];
       g.targets_[e] = v;
       const Node& nv = g.nodes_[v];
-      const Point d = nv.point() - pu;
-      g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
+      if (const EdgeId from = flat_src[i]; from != kNone) {
+        g.lengths_[e] = old.lengths_[from];  // the same ends, the same formula
+      } else {
+        const Point d = nv.point() - pu;
+        g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
+      }
       reach = {std::min(reach.x0, nv.vx), std::min(reach.y0, nv.vy), std::max(reach.x1, nv.vx),
                std::max(reach.y1, nv.vy)};
     }
