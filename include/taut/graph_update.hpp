@@ -2,10 +2,10 @@
 // change (docs/dynamic.md).
 //
 // The update recomputes visibility only where a change can matter: the corners at the changed
-// areas are scanned in full, the other corners only toward an area where cells became free, and
-// the old edges through an area are re-checked. The old graph is not touched (queries on it may
-// run while an update runs); the result is a new, independent graph equal to a fresh build of the
-// changed map, array for array.
+// areas are scanned in full, the corners that may see an area where cells became free (found by
+// scans from its sides) only toward it, and the old edges through an area are re-checked. The old
+// graph is not touched (queries on it may run while an update runs); the result is a new,
+// independent graph equal to a fresh build of the changed map, array for array.
 #pragma once
 
 #include <cstddef>
