@@ -40,6 +40,15 @@ void parallel_for(size_t n, unsigned threads, Body&& body) {
   for (auto& t : pool) t.join();
 }
 
+// One worker's scratch memory on cache lines of its own. Two workers writing to one line make it
+// travel between the cores at every write (false sharing): with the two scan buffers side by
+// side (48 bytes each), every row band's interval lists grew and shrank on a shared line, and
+// two threads scanned at about 0.7x the speed of one.
+template <class T>
+struct alignas(128) PerWorker {
+  T value;
+};
+
 }  // namespace
 
 std::vector<Node> convex_corners(const Grid& grid) {
@@ -376,11 +385,11 @@ void TangentGraph::finish(unsigned threads, bool paired) {
     NodeId v;
     EdgeId from;  // index before the sort
   };
-  std::vector<std::vector<Key>> scratch(std::max(1u, threads));
+  std::vector<PerWorker<std::vector<Key>>> scratch(std::max(1u, threads));
   parallel_for(n, threads, [&](size_t u, unsigned worker) {
     const Point pu = nodes_[u].point();
     const AngleLess order{-nodes_[u].quadrant.dir()};
-    auto& keys = scratch[worker];
+    auto& keys = scratch[worker].value;
     keys.clear();
     for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
       const Point d = nodes_[targets_[e]].point() - pu;
@@ -428,13 +437,13 @@ void TangentGraph::finish(unsigned threads, bool paired) {
   // first half with angles in (t - 180, 180): a suffix that shrinks as t grows. So each bound
   // only moves forward, and the ranges are taut_range's (a test compares them edge by edge),
   // with O(degree) taut tests per node instead of two binary searches per edge.
-  std::vector<std::vector<Point>> dirs(std::max(1u, threads));
+  std::vector<PerWorker<std::vector<Point>>> dirs(std::max(1u, threads));
   parallel_for(n, threads, [&](size_t v, unsigned worker) {
     const Node& nv = nodes_[v];
     const Point pv = nv.point();
     const AngleLess order{-nv.quadrant.dir()};
     const EdgeId b0 = offsets_[v], b1 = offsets_[v + 1];
-    auto& d = dirs[worker];
+    auto& d = dirs[worker].value;
     d.resize(b1 - b0);
     for (EdgeId i = b0; i < b1; ++i) d[i - b0] = nodes_[targets_[i]].point() - pv;
     // taut_turn(source, v, w) from the directions a = source - v and b = w - v.
@@ -471,7 +480,15 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   threads = unsigned(std::clamp<size_t>(threads, 1, std::max<size_t>(1, n / 64)));
   const uint64_t budget = options.max_bytes;
   if (budget && graph_bytes(n, 0) > budget) throw GraphTooLarge(n, 0, budget, true);
-  std::vector<VisibilityScanner::ScanBuffer> buffers(threads);
+  // Each worker scans into a vector of its own, reused, and copies each node's lower neighbours
+  // into lower[u] at once: one allocation per node, where growing lower[u] by push_back took
+  // about ten.
+  struct Worker {
+    VisibilityScanner::ScanBuffer buffer;
+    std::vector<NodeId> out;
+  };
+  std::vector<PerWorker<Worker>> workers(threads);
+  std::vector<std::vector<NodeId>> lower(n);
   // Every edge is found once, from its upper end (or its left end when horizontal): a
   // non-horizontal edge joins two corners of the same type t, and from the upper one it lies in
   // the downward side quadrant (-t, +1); the other side quadrant points up.
@@ -491,12 +508,12 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
     // An estimate first from every (n / kSamples)-th node, about 1/1000 of the build's time, so
     // that a graph far above the budget is refused at once.
     const size_t stride = n / kSamples;
-    std::vector<NodeId> out;
+    Worker& w = workers[0].value;
     uint64_t found = 0, sampled = 0;
     for (size_t u = stride / 2; u < n; u += stride, ++sampled) {
-      out.clear();
-      scan(u, out, buffers[0]);
-      found += out.size();
+      w.out.clear();
+      scan(u, w.out, w.buffer);
+      found += w.out.size();
     }
     const uint64_t estimate = 2 * found * n / std::max<uint64_t>(1, sampled);
     if (graph_bytes(n, estimate) > budget) throw GraphTooLarge(n, estimate, budget, false);
@@ -504,12 +521,14 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   // While scanning, the edges found so far: the scan stops once they exceed the budget.
   std::atomic<uint64_t> found{0};
   std::atomic<bool> over{false};
-  std::vector<std::vector<NodeId>> lower(n);
   parallel_for(n, threads, [&](size_t u, unsigned worker) {
     if (over.load(std::memory_order_relaxed)) return;
-    scan(u, lower[u], buffers[worker]);
+    Worker& w = workers[worker].value;
+    w.out.clear();
+    scan(u, w.out, w.buffer);
+    lower[u].assign(w.out.begin(), w.out.end());
     if (budget) {
-      const uint64_t total = found.fetch_add(lower[u].size()) + lower[u].size();
+      const uint64_t total = found.fetch_add(w.out.size()) + w.out.size();
       if (graph_bytes(n, 2 * total) > budget) over.store(true);
     }
   });
