@@ -25,44 +25,6 @@ int BitPlane::count_before(int y, int x) const {
   return n;
 }
 
-namespace {
-// Mask of bits lo..63 of a word, and of bits 0..hi.
-inline uint64_t mask_from(int lo) {
-  return ~uint64_t{0} << lo;
-}
-inline uint64_t mask_to(int hi) {
-  return hi >= 63 ? ~uint64_t{0} : (uint64_t{1} << (hi + 1)) - 1;
-}
-}  // namespace
-
-namespace {
-
-// The first column in x0..x1 of a padded row whose bit is `value` (x1 + 1 when none): one scan
-// for both searches, a word at a time; `flip` complements each word read (0 or all ones).
-inline int find_in_row(const uint64_t* row, int x0, int x1, uint64_t flip) {
-  if (x0 > x1) return x1 + 1;
-  const int b0 = x0 + 1, b1 = x1 + 1;
-  int wi = b0 >> 6;
-  const int wlast = b1 >> 6;
-  uint64_t w = (row[wi] ^ flip) & mask_from(b0 & 63);
-  while (true) {
-    if (wi == wlast) w &= mask_to(b1 & 63);
-    if (w) return wi * 64 + std::countr_zero(w) - 1;
-    if (wi == wlast) return x1 + 1;
-    w = row[++wi] ^ flip;
-  }
-}
-
-}  // namespace
-
-int BitPlane::find_set_in_row(int y, int x0, int x1) const {
-  return find_in_row(words_.data() + static_cast<size_t>(y + 1) * stride_, x0, x1, 0);
-}
-
-int BitPlane::find_clear_in_row(int y, int x0, int x1) const {
-  return find_in_row(words_.data() + static_cast<size_t>(y + 1) * stride_, x0, x1, ~uint64_t{0});
-}
-
 bool BitPlane::any_in_row(int y, int x0, int x1) const {
   return find_set_in_row(y, x0, x1) <= x1;
 }

@@ -40,6 +40,23 @@ void parallel_for(size_t n, unsigned threads, Body&& body) {
   for (auto& t : pool) t.join();
 }
 
+// A key for the angular order of an adjacency list (AngleLess::list_less without the collinear
+// tie): of two directions d, e (doubled coordinates, |x|, |y| <= 2^16) around a corner with
+// reference direction ref, d comes first exactly when angle_key(ref, d) < angle_key(ref, e), and
+// the keys are equal exactly when the directions are. The half (AngleLess::half) is the top bit.
+// Within a half, with p = dot(h, d) and r = cross(h, d) for h = ref (half 0) or -ref (half 1),
+// r >= 0 and the angle from h, in [0, 180), grows as p / (|p| + r) falls (the "diamond angle").
+// That fraction has a denominator D = |p| + r = 2 max(|d.x|, |d.y|) <= 2^17 (ref is diagonal),
+// so two different ones differ by at least 2^-34, and floor(-p * 2^35 / D) tells them apart:
+// an integer in [-2^35, 2^35), exact (|p| * 2^35 < 2^53 fits in int64).
+inline uint64_t angle_key(Point ref, Point d) {
+  int64_t p = dot(ref, d), r = cross(ref, d);
+  const uint64_t half = (r > 0 || (r == 0 && p > 0)) ? 0 : 1;
+  if (half) p = -p, r = -r;
+  const int64_t a = floor_div(-p * (int64_t{1} << 35), (p < 0 ? -p : p) + r);
+  return half << 36 | uint64_t(a + (int64_t{1} << 35));
+}
+
 // One worker's scratch memory on cache lines of its own. Two workers writing to one line make it
 // travel between the cores at every write (false sharing): with the two scan buffers side by
 // side (48 bytes each), every row band's interval lists grew and shrank on a shared line, and
@@ -68,12 +85,23 @@ int64_t TangentGraph::node_at(int vx, int vy) const {
   return rank_node_.empty() ? int64_t{rank} : int64_t{rank_node_[rank]};
 }
 
+namespace {
+// std::popcount, inline: for the baseline x86-64 (no POPCNT instruction) it is a call into
+// libgcc, and the build asks a rank for every corner a scan reaches.
+inline uint32_t popcount64(uint64_t x) {
+  x = x - ((x >> 1) & 0x5555555555555555ull);
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return uint32_t((x * 0x0101010101010101ull) >> 56);
+}
+}  // namespace
+
 uint32_t TangentGraph::corner_rank(int vx, int vy) const {
   const BitPlane& corners = scanner_.corners();
   const int b = vx + 1;
   const size_t w = static_cast<size_t>(vy + 1) * corners.stride() + size_t(b >> 6);
   const uint64_t below = (uint64_t{1} << (b & 63)) - 1;
-  return word_prefix_[w] + uint32_t(std::popcount(corners.row_words(-1)[w] & below));
+  return word_prefix_[w] + popcount64(corners.row_words(-1)[w] & below);
 }
 
 void TangentGraph::set_reach(NodeId u) {
@@ -85,10 +113,11 @@ void TangentGraph::set_reach(NodeId u) {
   reach_[u] = r;
 }
 
-void TangentGraph::set_compact() {
+void TangentGraph::set_compact(bool with_reach) {
   ends_.assign(offsets_.begin() + 1, offsets_.end());
   reach_.resize(nodes_.size());
-  for (NodeId u = 0; u < nodes_.size(); ++u) set_reach(u);
+  if (with_reach)
+    for (NodeId u = 0; u < nodes_.size(); ++u) set_reach(u);
   slot_end_.clear();
   rank_node_.clear();
   live_edges_ = targets_.size();
@@ -158,7 +187,7 @@ void TangentGraph::index_corners() {
   uint32_t count = 0;
   for (size_t w = 0; w < words; ++w) {
     word_prefix_[w] = count;
-    count += uint32_t(std::popcount(all[w]));
+    count += popcount64(all[w]);
   }
 }
 
@@ -370,43 +399,78 @@ void TangentGraph::derive_reverse() {
 
 void TangentGraph::finish(unsigned threads, bool paired) {
   const size_t n = nodes_.size(), m = targets_.size();
-  set_compact();
+  set_compact(false);  // each node's reach is set with its sorted list
   lengths_.resize(m);
   succ_.resize(2 * m);
   // With `paired`, where each edge lands when its list is sorted goes to succ_[0, m) until the
   // successor ranges are derived (no fresh pages: a page fault costs about 20 us on the 2-core VM
   // of the README's figures).
   EdgeId* const moved = succ_.data();
-  // Sort each list by angle around its node (the half of the angular order precomputed), then
-  // derive lengths; then, with every list sorted, the successor range of each directed edge.
-  struct Key {
-    int half;
-    Point d;
-    NodeId v;
-    EdgeId from;  // index before the sort
-  };
-  std::vector<PerWorker<std::vector<Key>>> scratch(std::max(1u, threads));
-  parallel_for(n, threads, [&](size_t u, unsigned worker) {
-    const Point pu = nodes_[u].point();
-    const AngleLess order{-nodes_[u].quadrant.dir()};
-    auto& keys = scratch[worker].value;
-    keys.clear();
-    for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
-      const Point d = nodes_[targets_[e]].point() - pu;
-      keys.push_back({order.half(d), d, targets_[e], e});
-    }
-    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-      if (a.half != b.half) return a.half < b.half;
-      const int64_t c = cross(a.d, b.d);
-      if (c != 0) return c > 0;
-      return dot(a.d, a.d) < dot(b.d, b.d);  // collinear: nearer first (AngleLess::list_less)
+  // Sort each list by angle around its node, then derive lengths; then, with every list sorted,
+  // the successor range of each directed edge.
+  if (paired) {
+    // The build sorts integer keys (angle_key, then the squared length): the order of
+    // AngleLess::list_less exactly, with a fraction of the work of comparing cross products.
+    struct Entry {
+      uint64_t key;
+      uint32_t dist;  // squared length of the direction halved (vertex points are even)
+      EdgeId from;    // index before the sort
+    };
+    struct Scratch {
+      std::vector<Entry> entries;
+      std::vector<NodeId> targets;
+    };
+    std::vector<PerWorker<Scratch>> scratch(std::max(1u, threads));
+    parallel_for(n, threads, [&](size_t u, unsigned worker) {
+      const Point pu = nodes_[u].point(), ref = -nodes_[u].quadrant.dir();
+      const EdgeId b0 = offsets_[u], b1 = offsets_[u + 1];
+      auto& [entries, sorted] = scratch[worker].value;
+      entries.resize(b1 - b0);
+      for (EdgeId e = b0; e < b1; ++e) {
+        const Point d = nodes_[targets_[e]].point() - pu, a{d.x / 2, d.y / 2};
+        entries[e - b0] = {angle_key(ref, d), uint32_t(dot(a, a)), e};
+      }
+      std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
+        return x.key != y.key ? x.key < y.key : x.dist < y.dist;  // collinear: nearer first
+      });
+      sorted.resize(b1 - b0);
+      for (EdgeId i = 0; i < b1 - b0; ++i) sorted[i] = targets_[entries[i].from];
+      for (EdgeId i = 0; i < b1 - b0; ++i) {
+        targets_[b0 + i] = sorted[i];
+        lengths_[b0 + i] = 0.5 * std::sqrt(double(4 * int64_t{entries[i].dist}));
+        moved[entries[i].from] = b0 + i;
+      }
+      set_reach(NodeId(u));
     });
-    for (size_t i = 0; i < keys.size(); ++i) {
-      targets_[offsets_[u] + i] = keys[i].v;
-      lengths_[offsets_[u] + i] = 0.5 * std::sqrt(double(dot(keys[i].d, keys[i].d)));
-      if (paired) moved[keys[i].from] = offsets_[u] + EdgeId(i);
-    }
-  });
+  } else {
+    struct Key {
+      int half;
+      Point d;
+      NodeId v;
+    };
+    std::vector<PerWorker<std::vector<Key>>> scratch(std::max(1u, threads));
+    parallel_for(n, threads, [&](size_t u, unsigned worker) {
+      const Point pu = nodes_[u].point();
+      const AngleLess order{-nodes_[u].quadrant.dir()};
+      auto& keys = scratch[worker].value;
+      keys.clear();
+      for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) {
+        const Point d = nodes_[targets_[e]].point() - pu;
+        keys.push_back({order.half(d), d, targets_[e]});
+      }
+      std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+        if (a.half != b.half) return a.half < b.half;
+        const int64_t c = cross(a.d, b.d);
+        if (c != 0) return c > 0;
+        return dot(a.d, a.d) < dot(b.d, b.d);  // collinear: nearer first (AngleLess::list_less)
+      });
+      for (size_t i = 0; i < keys.size(); ++i) {
+        targets_[offsets_[u] + i] = keys[i].v;
+        lengths_[offsets_[u] + i] = 0.5 * std::sqrt(double(dot(keys[i].d, keys[i].d)));
+      }
+      set_reach(NodeId(u));
+    });
+  }
   if (paired) {
     // Each list was only permuted within its node's range; the reverses in new positions go to
     // succ_[m, 2m) first, as reverse_ holds the old ones.
@@ -472,7 +536,20 @@ void TangentGraph::finish(unsigned threads, bool paired) {
 TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) {
   TangentGraph g;
   g.init_geometry(grid);
-  g.nodes_ = convex_corners(grid);
+  {
+    // The nodes in the bit order of the scanner's corner plane: row-major, convex_corners' order
+    // and the ranks' (node_at), a word at a time instead of a test per vertex.
+    const BitPlane& corners = g.scanner_.corners();
+    const size_t words = g.word_prefix_.size(), stride = corners.stride();
+    const uint64_t* all = corners.row_words(-1);
+    g.nodes_.reserve(words ? g.word_prefix_.back() + popcount64(all[words - 1]) : 0);
+    for (size_t w = 0; w < words; ++w)
+      for (uint64_t bits = all[w]; bits; bits &= bits - 1) {
+        const int vy = int(w / stride) - 1,
+                  vx = int((w % stride) * 64) + std::countr_zero(bits) - 1;
+        g.nodes_.push_back({vx, vy, corner_quadrant(grid, vx, vy)});
+      }
+  }
   const size_t n = g.nodes_.size();
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
@@ -495,10 +572,9 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   auto scan = [&](size_t u, std::vector<NodeId>& out, VisibilityScanner::ScanBuffer& buffer) {
     const Node& nu = g.nodes_[u];
     const Point pu = nu.point();
-    auto visit = [&](int vx, int vy) {
-      const int64_t v = g.node_at(vx, vy);
-      if (tangent_direction(g.nodes_[v].quadrant, vertex_point(vx, vy) - pu))
-        out.push_back(NodeId(v));
+    auto visit = [&](int vx, int vy) {  // a convex corner of the map: its id is its rank
+      const NodeId v = g.corner_rank(vx, vy);
+      if (tangent_direction(g.nodes_[v].quadrant, vertex_point(vx, vy) - pu)) out.push_back(v);
     };
     g.scanner_.scan_quadrant(pu, -nu.quadrant.type(), 1, true, buffer, visit);
     g.scanner_.scan_horizontal(pu, 1, visit);

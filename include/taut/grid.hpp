@@ -1,6 +1,7 @@
 // taut/grid.hpp: the map as cells, its corners, and the padded bit planes the predicates read.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -49,9 +50,11 @@ class BitPlane {
   /// True when any bit (x, y) with x0 <= x <= x1 is set (x0, x1 within -1..width).
   bool any_in_row(int y, int x0, int x1) const;
   /// Smallest x in [x0, x1] with bit (x, y) set, or x1 + 1 when there is none.
-  int find_set_in_row(int y, int x0, int x1) const;
+  int find_set_in_row(int y, int x0, int x1) const { return find_in_row(row_words(y), x0, x1, 0); }
   /// Smallest x in [x0, x1] with bit (x, y) clear, or x1 + 1 when there is none.
-  int find_clear_in_row(int y, int x0, int x1) const;
+  int find_clear_in_row(int y, int x0, int x1) const {
+    return find_in_row(row_words(y), x0, x1, ~uint64_t{0});
+  }
 
   /// The plane mirrored left-right and/or top-bottom, margins included.
   BitPlane mirrored(bool flip_x, bool flip_y) const;
@@ -61,6 +64,26 @@ class BitPlane {
   friend bool operator==(const BitPlane&, const BitPlane&) = default;
 
  private:
+  // The first column in x0..x1 of a padded row whose bit is `value` (x1 + 1 when none): one scan
+  // for both searches, a word at a time; `flip` complements each word read (0 or all ones).
+  // Inline: the visibility scan calls the two searches for every run of blocked cells.
+  static int find_in_row(const uint64_t* row, int x0, int x1, uint64_t flip) {
+    if (x0 > x1) return x1 + 1;
+    const int b0 = x0 + 1, b1 = x1 + 1;
+    int wi = b0 >> 6;
+    const int wlast = b1 >> 6;
+    uint64_t w = (row[wi] ^ flip) & (~uint64_t{0} << (b0 & 63));  // bits b0.. of the word
+    while (true) {
+      if (wi == wlast) {
+        const int hi = b1 & 63;  // bits ..b1
+        w &= hi >= 63 ? ~uint64_t{0} : (uint64_t{1} << (hi + 1)) - 1;
+      }
+      if (w) return wi * 64 + std::countr_zero(w) - 1;
+      if (wi == wlast) return x1 + 1;
+      w = row[++wi] ^ flip;
+    }
+  }
+
   int width_ = 0;
   int height_ = 0;
   size_t stride_ = 0;  // words per row

@@ -160,8 +160,9 @@ class TangentGraph {
   // Sorts the lists, derives lengths, successor ranges and reverses (with `paired`, reverse_
   // already holds each edge's reverse before the sort, as the builder made them).
   void finish(unsigned threads, bool paired = false);
-  // Sets what the compact layout implies: ends_ from offsets_, every slot live, the ids ranks.
-  void set_compact();
+  // Sets what the compact layout implies: ends_ from offsets_, every slot live, the ids ranks;
+  // with_reach false leaves each node's reach to the caller (set_reach).
+  void set_compact(bool with_reach = true);
   // Derives reverse_; throws std::invalid_argument when an edge has no reverse.
   void derive_reverse();
   // Moves saved arrays in after checking every size, index and range (from_parts, from_saved);
