@@ -74,10 +74,7 @@ class BitPlane {
     const int wlast = b1 >> 6;
     uint64_t w = (row[wi] ^ flip) & (~uint64_t{0} << (b0 & 63));  // bits b0.. of the word
     while (true) {
-      if (wi == wlast) {
-        const int hi = b1 & 63;  // bits ..b1
-        w &= hi >= 63 ? ~uint64_t{0} : (uint64_t{1} << (hi + 1)) - 1;
-      }
+      if (wi == wlast) w &= ~uint64_t{0} >> (63 - (b1 & 63));  // bits ..b1
       if (w) return wi * 64 + std::countr_zero(w) - 1;
       if (wi == wlast) return x1 + 1;
       w = row[++wi] ^ flip;
