@@ -472,13 +472,15 @@ void TangentGraph::finish(unsigned threads, bool paired) {
     });
   }
   if (paired) {
-    // Each list was only permuted within its node's range; the reverses in new positions go to
-    // succ_[m, 2m) first, as reverse_ holds the old ones.
+    // Each list was only permuted within its node's range, and only u's turn reads the old
+    // reverses of u's range: they go to succ_[m, 2m) first and back into u's range of reverse_
+    // (in the parallel pass, where a copy of all of them after it was serial).
     EdgeId* const fresh = succ_.data() + m;
     parallel_for(n, threads, [&](size_t u, unsigned) {
-      for (EdgeId e = offsets_[u]; e < offsets_[u + 1]; ++e) fresh[moved[e]] = moved[reverse_[e]];
+      const EdgeId b0 = offsets_[u], b1 = offsets_[u + 1];
+      for (EdgeId e = b0; e < b1; ++e) fresh[moved[e]] = moved[reverse_[e]];
+      std::copy(fresh + b0, fresh + b1, reverse_.begin() + b0);
     });
-    std::copy(fresh, fresh + m, reverse_.begin());
   }
   if (!paired) {
     // The assembly from parts (the reference builder): each range on its own, by taut_range.
