@@ -24,11 +24,11 @@ constexpr uint32_t kFlatBoxDepth = 8;
 constexpr uint32_t kFlatDepth = 64;
 // continuation_touches follows at most this many segments.
 constexpr uint32_t kLongContinuation = 4096;
-// The simplicity-aware bound's search takes at least this many edges (4x that a try more) before
-// it stops with a raise in hand.
+// The simplicity-aware bound's search takes at least its budget of edges (4x that a try more)
+// before it stops with a raise in hand: at first this many on graphs of up to kSparseDegree edges
+// a corner on average, less in proportion on denser ones (search/connect.cpp). Its reachability
+// searches start once it has taken this many.
 constexpr uint64_t kBoundBudget = 256;
-// Its first budget is kBoundBudget on graphs of up to this many edges a corner on average, less
-// in proportion on denser ones (search/connect.cpp).
 constexpr double kSparseDegree = 8;
 // Start and goal at least this far apart (in cells) count as far apart: once the search has found
 // two classes, the simplicity-aware bound waits for kFarBoundFactor times simple_bound_after
