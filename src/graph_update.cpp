@@ -318,6 +318,40 @@ struct UpdateDelta {
   std::vector<Cell> cells;                        // the cells that changed (the planes' bits)
 };
 
+// The working memory of an update, kept by the graph it made for the next update made in that
+// graph's memory (update_graph's spare): fresh memory for these arrays, hundreds of kilobytes
+// when a change touches long lists, costs page faults that on the VM of docs/dynamic.md took a
+// fifth of such an update. Only sizes are carried over, never contents.
+struct UpdateScratch {
+  struct Candidate {
+    NodeId u;
+    int64_t lo[4], hi[4];  // per side (above, -, left, right): the hull of its parts
+  };
+  struct Into {
+    EdgeId e, lo, oe;
+    NodeId v;
+  };
+  std::vector<NodeId> to_new, holes, to_old, added_ids, flat, ids, extra, flat_src, pos, src_ids,
+      at;
+  std::vector<uint8_t> is_new, hole, at_area, touched, gone;
+  std::vector<std::pair<NodeId, NodeId>> moved, removed, added;
+  std::vector<Candidate> candidates;
+  std::vector<uint32_t> candidate_of, list_of, pos_base;
+  std::vector<std::pair<uint32_t, uint32_t>> lists;
+  std::vector<Into> into_unchanged;
+  PieceScan piece_scan;
+  VisibilityScanner::ScanBuffer buf;
+};
+
+UpdateScratchHolder::UpdateScratchHolder() noexcept = default;
+UpdateScratchHolder::UpdateScratchHolder(const UpdateScratchHolder&) noexcept {}
+UpdateScratchHolder::UpdateScratchHolder(UpdateScratchHolder&&) noexcept = default;
+UpdateScratchHolder& UpdateScratchHolder::operator=(const UpdateScratchHolder&) noexcept {
+  return *this;
+}
+UpdateScratchHolder& UpdateScratchHolder::operator=(UpdateScratchHolder&&) noexcept = default;
+UpdateScratchHolder::~UpdateScratchHolder() = default;
+
 // Assembles the updated graph; a friend of TangentGraph and of the classes of its geometry.
 class GraphUpdater {
  public:
@@ -576,6 +610,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g = std::move(*spare);
     *spare = TangentGraph();
   }
+  if (!g.scratch_.memory) g.scratch_.memory = std::make_unique<UpdateScratch>();
+  UpdateScratch& s = *g.scratch_.memory;
   // The spare's delta (when it is old's child) is dropped with the spare below: held meanwhile.
   const std::shared_ptr<const UpdateDelta> spare_delta = g.delta_;
   const std::vector<const UpdateDelta*> synced = sync_edges(g, old);
@@ -611,8 +647,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // a hole, a new corner at an area fills one (or is appended), the last nodes move into the
   // holes left over. ----
   const size_t n0 = old.nodes_.size();
-  std::vector<NodeId> to_new(n0, kNone);  // per old node
-  std::vector<NodeId> holes;
+  std::vector<NodeId>& to_new = s.to_new;  // per old node
+  to_new.assign(n0, kNone);
+  std::vector<NodeId>& holes = s.holes;
+  holes.clear();
   for (const Area& a : areas) {
     // The old nodes at the area: few, found by the old lookup.
     for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
@@ -632,7 +670,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // The corners at the areas that are new: into the holes (lowest first), then appended.
   size_t next_hole = 0;
   size_t n = n0;
-  std::vector<uint8_t> is_new(n0, 0);  // per id: a corner the old graph did not have
+  std::vector<uint8_t>& is_new = s.is_new;  // per id: a corner the old graph did not have
+  is_new.assign(n0, 0);
   for (const Area& a : areas)
     for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
       for (int vx = a.x0; vx <= a.x1 + 1; ++vx) {
@@ -657,9 +696,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         is_new[id] = 1;
       }
   // Holes left over: the last nodes move in (their slots with them), the tail is dropped.
-  std::vector<std::pair<NodeId, NodeId>> moved;  // (old id, new id)
+  std::vector<std::pair<NodeId, NodeId>>& moved = s.moved;  // (old id, new id)
+  moved.clear();
   {
-    std::vector<uint8_t> hole(n, 0);
+    std::vector<uint8_t>& hole = s.hole;
+    hole.assign(n, 0);
     for (size_t i = next_hole; i < holes.size(); ++i) hole[holes[i]] = 1;
     for (size_t i = next_hole; i < holes.size(); ++i) {
       const NodeId h = holes[i];
@@ -689,15 +730,18 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g.slot_end_.resize(n);
     g.reach_.resize(n);
   }
-  std::vector<NodeId> to_old(n, kNone);  // per new node
+  std::vector<NodeId>& to_old = s.to_old;  // per new node
+  to_old.assign(n, kNone);
   for (size_t u = 0; u < n0; ++u)
     if (to_new[u] != kNone) to_old[to_new[u]] = NodeId(u);
-  std::vector<uint8_t> at_area(n, 0);  // per new node: a corner at an area (scanned in full)
+  std::vector<uint8_t>& at_area = s.at_area;  // per new node: a corner at an area (scanned in full)
+  at_area.assign(n, 0);
   for (NodeId u = 0; u < n; ++u) at_area[u] = in_area(g.nodes_[u].vx, g.nodes_[u].vy);
   // The node lookup, rank (row-major) to id: the old one without the holes, renamed, with the
   // new corners merged in by position.
   {
-    std::vector<NodeId> added_ids;
+    std::vector<NodeId>& added_ids = s.added_ids;
+    added_ids.clear();
     for (NodeId u = 0; u < n; ++u)
       if (u < is_new.size() && is_new[u]) added_ids.push_back(u);
     const auto row_major = [&](NodeId a, NodeId b) {
@@ -719,8 +763,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     ranks.resize(n);
   }
   // ---- edge changes: (a, b) pairs of new ids, both directions ----
-  std::vector<std::pair<NodeId, NodeId>> removed, added;
-  std::vector<uint8_t> touched(n, 0);  // a list that may have changed
+  std::vector<std::pair<NodeId, NodeId>>&removed = s.removed, &added = s.added;
+  removed.clear();
+  added.clear();
+  std::vector<uint8_t>& touched = s.touched;  // a list that may have changed
+  touched.assign(n, 0);
   // Old edges through an area between corners away from the areas: dropped when the area has
   // freed cells (the cone scans below find them again if they are still edges), else kept when
   // still legal (blocking cells adds no legal segment and leaves the ends' quadrants). Edges to
@@ -817,7 +864,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
     }
   }
-  VisibilityScanner::ScanBuffer buf;
+  VisibilityScanner::ScanBuffer& buf = s.buf;
   const VisibilityScanner& scanner = g.scanner_;
   // Every direction from the corners at the areas (the tangent ones: the two side quadrants of
   // the blocked cell, their axes included, and both horizontal rays).
@@ -854,13 +901,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // the side holding p (and more). The edge's other end is such a corner too, so each edge is
   // scanned from one end: the upper one (the left one when it is horizontal).
   const int64_t W2 = 2 * int64_t{grid.width()};
-  struct Candidate {
-    NodeId u;
-    int64_t lo[4], hi[4];  // per side (above, -, left, right): the hull of its parts
-  };
-  std::vector<Candidate> candidates;
-  std::vector<uint32_t> candidate_of(n, kNone);
-  PieceScan piece_scan;
+  using Candidate = UpdateScratch::Candidate;
+  std::vector<Candidate>& candidates = s.candidates;
+  std::vector<uint32_t>& candidate_of = s.candidate_of;
+  candidate_of.assign(n, kNone);
+  PieceScan& piece_scan = s.piece_scan;
   for (const Area& a : areas) {
     if (!a.freed) continue;
     candidates.clear();
@@ -971,17 +1016,24 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::sort(removed.begin(), removed.end());
   std::sort(added.begin(), added.end());
   // Changed lists: list_of[u] indexes `lists` (kNone: unchanged), whose (begin, end) index `flat`.
-  std::vector<uint32_t> list_of(n, kNone);
-  std::vector<std::pair<uint32_t, uint32_t>> lists;
-  std::vector<NodeId> flat, ids;
+  std::vector<uint32_t>& list_of = s.list_of;
+  list_of.assign(n, kNone);
+  std::vector<std::pair<uint32_t, uint32_t>>& lists = s.lists;
+  lists.clear();
+  std::vector<NodeId>&flat = s.flat, &ids = s.ids;
+  flat.clear();
   const auto changed = [&](NodeId u) { return list_of[u] != kNone; };
-  std::vector<NodeId> extra;
-  std::vector<uint8_t> gone(n, 0);  // the targets of u's removed edges, while u is merged
+  std::vector<NodeId>& extra = s.extra;
+  std::vector<uint8_t>& gone = s.gone;  // the targets of u's removed edges, while u is merged
+  gone.assign(n, 0);
   // Per entry of `flat`, the old edge it is (kNone: an added one); per changed list merged from
   // its old one, where each old edge went: pos[pos_base[u] + i] is the index in u's new list of
   // the i-th edge of its old list (kNone: dropped). They give the reverses without searching.
-  std::vector<EdgeId> flat_src, pos, src_ids, at;
-  std::vector<uint32_t> pos_base(n, kNone);
+  std::vector<EdgeId>&flat_src = s.flat_src, &pos = s.pos, &src_ids = s.src_ids, &at = s.at;
+  flat_src.clear();
+  pos.clear();
+  std::vector<uint32_t>& pos_base = s.pos_base;
+  pos_base.assign(n, kNone);
   for (NodeId u = 0; u < n; ++u) {
     if (!touched[u]) continue;
     // The old list (in angular order) without the edges removed or to area corners, merged with
@@ -1121,11 +1173,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // slot: v's old and new lists are both in angular order, so one walk along the old list finds
   // each such edge's old counterpart; its reverse is read from there. Those reverses lie all
   // over the arrays, so they are all found first and their slots fetched ahead.
-  struct Into {
-    EdgeId e, lo, oe;
-    NodeId v;
-  };
-  std::vector<Into> into_unchanged;
+  std::vector<UpdateScratch::Into>& into_unchanged = s.into_unchanged;
+  into_unchanged.clear();
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
     const NodeId ov = to_old[v];

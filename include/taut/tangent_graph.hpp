@@ -22,7 +22,20 @@ namespace taut {
 using NodeId = uint32_t;
 using EdgeId = uint32_t;  ///< Index of a directed edge in the CSR arrays.
 
-struct UpdateDelta;  // what an update changed (graph_update.cpp)
+struct UpdateDelta;    // what an update changed (graph_update.cpp)
+struct UpdateScratch;  // an update's working memory (graph_update.cpp)
+
+/// Holds the working memory an update used, for the next update made in the same graph's
+/// memory; a copy of a graph starts without any (it is memory, not data).
+struct UpdateScratchHolder {
+  UpdateScratchHolder() noexcept;
+  UpdateScratchHolder(const UpdateScratchHolder&) noexcept;
+  UpdateScratchHolder(UpdateScratchHolder&&) noexcept;
+  UpdateScratchHolder& operator=(const UpdateScratchHolder&) noexcept;
+  UpdateScratchHolder& operator=(UpdateScratchHolder&&) noexcept;
+  ~UpdateScratchHolder();
+  std::unique_ptr<UpdateScratch> memory;
+};
 
 /// @brief A tangent-graph node: a convex corner at grid vertex (vx, vy).
 struct Node {
@@ -204,6 +217,7 @@ class TangentGraph {
   // spare copies only what differs (graph_update.cpp). Shared by copies, which are equal.
   std::shared_ptr<const char> version_;
   std::shared_ptr<const UpdateDelta> delta_;
+  UpdateScratchHolder scratch_;
 };
 
 /// The convex corners of a grid in row-major vertex order (the node order of every builder).
