@@ -174,6 +174,19 @@ void for_corners_in_row(const BitPlane& cells, int j, int i0, int i1, Visit&& vi
   }
 }
 
+// Groups pairs (a, b) with a < n by a, keeping their order: the b's of a are
+// to[at[a]] .. to[at[a + 1] - 1] (a counting sort).
+void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t n,
+                    std::vector<uint32_t>& at, std::vector<NodeId>& to) {
+  at.assign(n + 1, 0);
+  for (const auto& [a, b] : pairs) ++at[a + 1];
+  for (size_t i = 0; i < n; ++i) at[i + 1] += at[i];
+  to.resize(pairs.size());
+  for (const auto& [a, b] : pairs) to[at[a]++] = b;
+  for (size_t i = n; i > 0; --i) at[i] = at[i - 1];
+  at[0] = 0;
+}
+
 // The length, in cells, of the pieces an area's sides are cut into for scan_from_piece: the
 // longer, the fewer scans but the more corners each may report (8 did best on the London maps,
 // with 2 to 32 tried).
@@ -305,8 +318,9 @@ void scan_from_piece(const BitPlane& cells, int js, int dir_y, int64_t a, int64_
 }  // namespace
 
 // What an update changed in the edge arrays of the graph it made, against the graph it was
-// updated from: the slots in `ranges` and `singles` and every slot at or beyond the
-// parent's edge_slots(). Everything else is equal, slot for slot, unused slots included.
+// updated from: the slots in `ranges`, the reverses and successor ranges of the slots in
+// `singles`, the targets of those in `retargeted`, and every slot at or beyond the parent's
+// edge_slots(). Everything else is equal, slot for slot, unused slots included.
 struct UpdateDelta {
   std::shared_ptr<const char> parent;  // the parent's version_
   size_t parent_slots = 0;             // the parent's edge_slots()
@@ -315,6 +329,7 @@ struct UpdateDelta {
   std::shared_ptr<const UpdateDelta> up;
   std::vector<std::pair<EdgeId, EdgeId>> ranges;  // [a, b), in any order, may overlap
   std::vector<EdgeId> singles;                    // single slots, in any order
+  std::vector<EdgeId> retargeted;                 // single slots, in any order
   std::vector<Cell> cells;                        // the cells that changed (the planes' bits)
 };
 
@@ -329,16 +344,18 @@ struct UpdateScratch {
   };
   struct Into {
     EdgeId e, lo, oe;
-    NodeId v;
+    uint32_t f;  // e's entry in `flat`
   };
   std::vector<NodeId> to_new, holes, to_old, added_ids, flat, ids, extra, flat_src, pos, src_ids,
       at;
   std::vector<uint8_t> is_new, hole, at_area, touched, gone;
   std::vector<std::pair<NodeId, NodeId>> moved, removed, added;
   std::vector<Candidate> candidates;
-  std::vector<uint32_t> candidate_of, list_of, pos_base;
+  std::vector<uint32_t> candidate_of, list_of, pos_base, removed_at, added_at;
+  std::vector<NodeId> removed_to, added_to;
   std::vector<std::pair<uint32_t, uint32_t>> lists;
   std::vector<Into> into_unchanged;
+  std::vector<std::pair<EdgeId, EdgeId>> range;
   PieceScan piece_scan;
   VisibilityScanner::ScanBuffer buf;
 };
@@ -575,24 +592,20 @@ std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const 
     for (size_t i = 0; i < d->singles.size(); ++i) {
       if (i + kAhead < d->singles.size() && d->singles[i + kAhead] < had) {
         const EdgeId f = d->singles[i + kAhead];
-        __builtin_prefetch(old.targets_.data() + f);
-        __builtin_prefetch(old.lengths_.data() + f);
         __builtin_prefetch(old.succ_.data() + 2 * size_t{f});
         __builtin_prefetch(old.reverse_.data() + f);
-        __builtin_prefetch(g.targets_.data() + f, 1);
-        __builtin_prefetch(g.lengths_.data() + f, 1);
         __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
         __builtin_prefetch(g.reverse_.data() + f, 1);
       }
       const EdgeId e = d->singles[i];
       if (e < had) {
-        g.targets_[e] = old.targets_[e];
-        g.lengths_[e] = old.lengths_[e];
         g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{e}];
         g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{e} + 1];
         g.reverse_[e] = old.reverse_[e];
       }
     }
+    for (const EdgeId e : d->retargeted)
+      if (e < had) g.targets_[e] = old.targets_[e];
   }
   if (had < m) copy(had, m);                  // slots the common ancestor did not have
   if (used.empty()) used.push_back(nullptr);  // synced, nothing to copy (g is a copy of old)
@@ -1013,8 +1026,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   }
 
   // ---- the new lists of the touched nodes; unchanged ones are not "changed" ----
-  std::sort(removed.begin(), removed.end());
-  std::sort(added.begin(), added.end());
+  std::vector<uint32_t>&removed_at = s.removed_at, &added_at = s.added_at;
+  std::vector<NodeId>&removed_to = s.removed_to, &added_to = s.added_to;
+  group_by_first(removed, n, removed_at, removed_to);
+  group_by_first(added, n, added_at, added_to);
   // Changed lists: list_of[u] indexes `lists` (kNone: unchanged), whose (begin, end) index `flat`.
   std::vector<uint32_t>& list_of = s.list_of;
   list_of.assign(n, kNone);
@@ -1044,13 +1059,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const auto before = [&](NodeId a, NodeId b) {
       return order.list_less(g.nodes_[a].point() - pu, g.nodes_[b].point() - pu);
     };
-    const auto rb = std::lower_bound(removed.begin(), removed.end(), std::pair{u, NodeId{0}});
-    const auto re = std::lower_bound(rb, removed.end(), std::pair{u + 1, NodeId{0}});
-    extra.clear();
-    for (auto it = std::lower_bound(added.begin(), added.end(), std::pair{u, NodeId{0}});
-         it != added.end() && it->first == u; ++it)
-      if (extra.empty() || extra.back() != it->second) extra.push_back(it->second);
+    const auto rb = removed_to.begin() + removed_at[u], re = removed_to.begin() + removed_at[u + 1];
+    // The added edges in angular order, each once (a node is equal only to itself in the
+    // order, so its copies end up side by side).
+    extra.assign(added_to.begin() + added_at[u], added_to.begin() + added_at[u + 1]);
     std::sort(extra.begin(), extra.end(), before);
+    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
     // Written into buffers sized for the longest outcome (the old list and every added edge).
     const bool merged = ou != kNone && !at_area[u];
     const EdgeId b0 = merged ? old.offsets_[ou] : 0, b1 = merged ? old.ends_[ou] : 0;
@@ -1059,7 +1073,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     size_t k = 0, x = 0;
     const size_t pos_at = pos.size();
     pos.resize(pos_at + (b1 - b0));
-    for (auto it = rb; it != re; ++it) gone[it->second] = 1;
+    for (auto it = rb; it != re; ++it) gone[*it] = 1;
     if (merged) {
       // Where each added edge goes in the old list (binary searches: usually one or two edges
       // are added to a long list), then the old list with them merged in.
@@ -1083,7 +1097,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         src_ids[k++] = e;
       }
     }
-    for (auto it = rb; it != re; ++it) gone[it->second] = 0;
+    for (auto it = rb; it != re; ++it) gone[*it] = 0;
     while (x < extra.size()) {
       ids[k] = extra[x++];
       src_ids[k++] = kNone;
@@ -1164,8 +1178,48 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       if (w == kNone || changed(w)) continue;
       const EdgeId r = old.reverse_[oe];  // w's list did not change or move
       g.targets_[r] = to;
-      written_single.push_back(r);
+      delta->retargeted.push_back(r);
     }
+  // The successor ranges of the edges into each changed list v: every edge into v is the
+  // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
+  // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
+  // of v's angular order (angle t in [0, 180) from the direction away from q) has as successors
+  // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
+  // one in the second half those of the first half above t - 180, a suffix starting later as t
+  // grows. So each boundary only moves forward along the list (the same taut_turn tests).
+  // range[f] is the range of the reverse of the out-edge of `flat` entry f, written with the
+  // reverses below (they lie all over the arrays: each of their slots is visited once).
+  std::vector<std::pair<EdgeId, EdgeId>>& range = s.range;
+  range.resize(flat.size());
+  for (NodeId v = 0; v < n; ++v) {
+    if (!changed(v)) continue;
+    const Node& nv = g.nodes_[v];
+    const Point pv = nv.point();
+    const AngleLess order{-nv.quadrant.dir()};
+    const EdgeId b0 = g.offsets_[v], b1 = g.ends_[v];
+    std::pair<EdgeId, EdgeId>* r = range.data() + lists[list_of[v]].first - b0;
+    EdgeId mid = b0;
+    while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
+    const auto taut = [&](Point from, EdgeId w) {
+      return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
+    };
+    EdgeId p = mid;
+    for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < b1 && taut(from, p)) ++p;
+      r[e] = {mid, p};
+    }
+    p = b0;
+    for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < mid && !taut(from, p)) ++p;
+      r[e] = {p, mid};
+    }
+  }
+  const auto set_range = [&](EdgeId e, std::pair<EdgeId, EdgeId> r) {
+    g.succ_[2 * size_t{e}] = r.first;
+    g.succ_[2 * size_t{e} + 1] = r.second;
+  };
   // Every edge at a changed list, both directions: its reverse found in the other end's list
   // (an unchanged one: through the old edge, found by id in v's old list; else by the lists'
   // angular order), and the range of one into an unchanged list taken from the old graph.
@@ -1184,13 +1238,14 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
       if (changed(u)) continue;
-      EdgeId from = flat_src[f0 + (e - g.offsets_[v])];
+      const uint32_t f = f0 + (e - g.offsets_[v]);
+      EdgeId from = flat_src[f];
       if (from == kNone) {  // v's list was rescanned: the old edge by a walk along the old list
         while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
         if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
         from = oe++;
       }
-      into_unchanged.push_back({e, old.reverse_[from], from, v});
+      into_unchanged.push_back({e, old.reverse_[from], from, f});
     }
   }
   {
@@ -1200,85 +1255,48 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     for (size_t i = 0; i < k; ++i) {
       if (i + kAhead < k) {
         const EdgeId f = into_unchanged[i + kAhead].lo;
-        __builtin_prefetch(g.targets_.data() + f);
         __builtin_prefetch(g.reverse_.data() + f, 1);
         __builtin_prefetch(g.succ_.data() + 2 * size_t{f}, 1);
       }
-      const auto [e, lo, oe, v] = into_unchanged[i];
-      if (g.targets_[lo] != v) throw std::logic_error("graph update: an edge without its reverse");
+      // lo is the reverse of the old edge, in u's list (unchanged, in its old slot): its target
+      // is v (the old one, renumbered when v moved).
+      const auto [e, lo, oe, f] = into_unchanged[i];
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
-      // The old edge's range, in the same slots (the range of lo, into v's list, is set below).
+      // The old edge's range, in the same slots.
       g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{oe}];
       g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
+      set_range(lo, range[f]);
       written_single.push_back(lo);
     }
   }
   for (NodeId v = 0; v < n; ++v) {
     if (!changed(v)) continue;
     const Point pv = g.nodes_[v].point();
+    const uint32_t fv = lists[list_of[v]].first;
     // Edges between two changed lists: the reverse by the other list's angular order.
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
       if (!changed(u) || u < v) continue;  // unchanged: above; u < v: done from u's list
       // Both lists merged from old ones and the edge an old one: where its old reverse went.
-      const EdgeId from = flat_src[lists[list_of[v]].first + (e - g.offsets_[v])];
+      const EdgeId from = flat_src[fv + (e - g.offsets_[v])];
+      EdgeId lo;
       if (from != kNone && pos_base[u] != kNone) {
         const EdgeId r = old.reverse_[from];
         const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
         if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
-        const EdgeId lo = g.offsets_[u] + rel;
-        if (g.targets_[lo] != v)
-          throw std::logic_error("graph update: an edge without its reverse");
-        g.reverse_[e] = lo;
-        g.reverse_[lo] = e;
-        continue;
+        lo = g.offsets_[u] + rel;
+      } else {
+        const Point pu = g.nodes_[u].point(), d = pv - pu;
+        const AngleLess order{-g.nodes_[u].quadrant.dir()};
+        lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
       }
-      const Point pu = g.nodes_[u].point(), d = pv - pu;
-      const AngleLess order{-g.nodes_[u].quadrant.dir()};
-      const EdgeId lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
       if (lo >= g.ends_[u] || g.targets_[lo] != v)
         throw std::logic_error("graph update: an edge without its reverse");
       g.reverse_[e] = lo;
       g.reverse_[lo] = e;
-    }
-  }
-  // The successor ranges of the edges into each changed list v: every edge into v is the
-  // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
-  // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
-  // of v's angular order (angle t in [0, 180) from the direction away from q) has as successors
-  // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
-  // one in the second half those of the first half above t - 180, a suffix starting later as t
-  // grows. So each boundary only moves forward along the list (the same taut_turn tests).
-  for (NodeId v = 0; v < n; ++v) {
-    if (!changed(v)) continue;
-    const Node& nv = g.nodes_[v];
-    const Point pv = nv.point();
-    const AngleLess order{-nv.quadrant.dir()};
-    const EdgeId b0 = g.offsets_[v], b1 = g.ends_[v];
-    EdgeId mid = b0;
-    while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
-    const auto taut = [&](Point from, EdgeId w) {
-      return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
-    };
-    // The edges into v lie all over the arrays: their slots are fetched first.
-    for (EdgeId e = b0; e < b1; ++e)
-      __builtin_prefetch(g.succ_.data() + 2 * size_t{g.reverse_[e]}, 1);
-    EdgeId p = mid;
-    for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
-      const Point from = g.nodes_[g.targets_[e]].point();
-      while (p < b1 && taut(from, p)) ++p;
-      const EdgeId into = g.reverse_[e];
-      g.succ_[2 * size_t{into}] = mid;
-      g.succ_[2 * size_t{into} + 1] = p;
-    }
-    p = b0;
-    for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
-      const Point from = g.nodes_[g.targets_[e]].point();
-      while (p < mid && !taut(from, p)) ++p;
-      const EdgeId into = g.reverse_[e];
-      g.succ_[2 * size_t{into}] = p;
-      g.succ_[2 * size_t{into} + 1] = mid;
+      set_range(e, range[lists[list_of[u]].first + (lo - g.offsets_[u])]);
+      set_range(lo, range[fv + (e - g.offsets_[v])]);
     }
   }
   // ---- what the graph now is ----
