@@ -351,7 +351,8 @@ struct UpdateScratch {
   std::vector<uint8_t> is_new, hole, at_area, touched, gone;
   std::vector<std::pair<NodeId, NodeId>> moved, removed, added;
   std::vector<Candidate> candidates;
-  std::vector<uint32_t> candidate_of, list_of, pos_base, removed_at, added_at;
+  std::vector<uint32_t> candidate_of, list_of, pos_base, removed_at, added_at, extra_k, extra_flat,
+      extra_begin;
   std::vector<NodeId> removed_to, added_to;
   std::vector<std::pair<uint32_t, uint32_t>> lists;
   std::vector<Into> into_unchanged;
@@ -1049,6 +1050,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   pos.clear();
   std::vector<uint32_t>& pos_base = s.pos_base;
   pos_base.assign(n, kNone);
+  // Per changed list (by its index in `lists`), the entries of `flat` that are added edges of a
+  // merged list: extra_flat[extra_begin[i]] .. extra_flat[extra_begin[i + 1] - 1].
+  std::vector<uint32_t>&extra_k = s.extra_k, &extra_flat = s.extra_flat,
+  &extra_begin = s.extra_begin;
+  extra_flat.clear();
+  extra_begin.assign(1, 0);
   for (NodeId u = 0; u < n; ++u) {
     if (!touched[u]) continue;
     // The old list (in angular order) without the edges removed or to area corners, merged with
@@ -1071,6 +1078,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     ids.resize(size_t{b1 - b0} + extra.size());
     src_ids.resize(ids.size());
     size_t k = 0, x = 0;
+    extra_k.clear();
     const size_t pos_at = pos.size();
     pos.resize(pos_at + (b1 - b0));
     for (auto it = rb; it != re; ++it) gone[*it] = 1;
@@ -1084,6 +1092,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
       for (EdgeId e = b0; e < b1; ++e) {
         while (x < extra.size() && at[x] == e) {
+          extra_k.push_back(uint32_t(k));
           ids[k] = extra[x++];
           src_ids[k++] = kNone;
         }
@@ -1099,6 +1108,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     }
     for (auto it = rb; it != re; ++it) gone[*it] = 0;
     while (x < extra.size()) {
+      if (merged) extra_k.push_back(uint32_t(k));
       ids[k] = extra[x++];
       src_ids[k++] = kNone;
     }
@@ -1113,6 +1123,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       continue;
     }
     if (merged) pos_base[u] = uint32_t(pos_at);
+    for (const uint32_t i : extra_k) extra_flat.push_back(uint32_t(flat.size()) + i);
+    extra_begin.push_back(uint32_t(extra_flat.size()));
     list_of[u] = uint32_t(lists.size());
     lists.push_back({uint32_t(flat.size()), uint32_t(flat.size() + ids.size())});
     flat.insert(flat.end(), ids.begin(), ids.end());
@@ -1139,6 +1151,40 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g.lengths_.resize(m);
     g.succ_.resize(2 * m);
     g.reverse_.resize(m);
+  };
+  // The successor ranges of the edges into each changed list v: every edge into v is the
+  // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
+  // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
+  // of v's angular order (angle t in [0, 180) from the direction away from q) has as successors
+  // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
+  // one in the second half those of the first half above t - 180, a suffix starting later as t
+  // grows. So each boundary only moves forward along the list (the same taut_turn tests).
+  // r[e] is the range of the reverse of v's out-edge e, written with the reverses below (they
+  // lie all over the arrays: each of their slots is visited once).
+  std::vector<std::pair<EdgeId, EdgeId>>& range = s.range;
+  range.resize(flat.size());
+  const auto sweep = [&](NodeId v, std::pair<EdgeId, EdgeId>* r) {
+    const Node& nv = g.nodes_[v];
+    const Point pv = nv.point();
+    const AngleLess order{-nv.quadrant.dir()};
+    const EdgeId b0 = g.offsets_[v], b1 = g.ends_[v];
+    EdgeId mid = b0;
+    while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
+    const auto taut = [&](Point from, EdgeId w) {
+      return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
+    };
+    EdgeId p = mid;
+    for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < b1 && taut(from, p)) ++p;
+      r[e] = {mid, p};
+    }
+    p = b0;
+    for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
+      const Point from = g.nodes_[g.targets_[e]].point();
+      while (p < mid && !taut(from, p)) ++p;
+      r[e] = {p, mid};
+    }
   };
   for (NodeId u = 0; u < n; ++u) {
     if (!changed(u)) continue;
@@ -1169,6 +1215,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                std::max(reach.y1, nv.vy)};
     }
     g.reach_[u] = reach;
+    sweep(u, range.data() + b - g.offsets_[u]);
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
   // Edges of unchanged lists to a node that moved to another id: their targets.
@@ -1180,42 +1227,6 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.targets_[r] = to;
       delta->retargeted.push_back(r);
     }
-  // The successor ranges of the edges into each changed list v: every edge into v is the
-  // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
-  // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
-  // of v's angular order (angle t in [0, 180) from the direction away from q) has as successors
-  // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
-  // one in the second half those of the first half above t - 180, a suffix starting later as t
-  // grows. So each boundary only moves forward along the list (the same taut_turn tests).
-  // range[f] is the range of the reverse of the out-edge of `flat` entry f, written with the
-  // reverses below (they lie all over the arrays: each of their slots is visited once).
-  std::vector<std::pair<EdgeId, EdgeId>>& range = s.range;
-  range.resize(flat.size());
-  for (NodeId v = 0; v < n; ++v) {
-    if (!changed(v)) continue;
-    const Node& nv = g.nodes_[v];
-    const Point pv = nv.point();
-    const AngleLess order{-nv.quadrant.dir()};
-    const EdgeId b0 = g.offsets_[v], b1 = g.ends_[v];
-    std::pair<EdgeId, EdgeId>* r = range.data() + lists[list_of[v]].first - b0;
-    EdgeId mid = b0;
-    while (mid < b1 && order.half(g.nodes_[g.targets_[mid]].point() - pv) == 0) ++mid;
-    const auto taut = [&](Point from, EdgeId w) {
-      return taut_turn(from, pv, g.nodes_[g.targets_[w]].point(), nv.quadrant);
-    };
-    EdgeId p = mid;
-    for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
-      const Point from = g.nodes_[g.targets_[e]].point();
-      while (p < b1 && taut(from, p)) ++p;
-      r[e] = {mid, p};
-    }
-    p = b0;
-    for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
-      const Point from = g.nodes_[g.targets_[e]].point();
-      while (p < mid && !taut(from, p)) ++p;
-      r[e] = {p, mid};
-    }
-  }
   const auto set_range = [&](EdgeId e, std::pair<EdgeId, EdgeId> r) {
     g.succ_[2 * size_t{e}] = r.first;
     g.succ_[2 * size_t{e} + 1] = r.second;
@@ -1234,18 +1245,51 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     const NodeId ov = to_old[v];
     EdgeId oe = ov != kNone ? old.offsets_[ov] : 0;
     const EdgeId oend = ov != kNone ? old.ends_[ov] : 0;
-    const uint32_t f0 = lists[list_of[v]].first;
+    const Point pv = g.nodes_[v].point();
+    const uint32_t fv = lists[list_of[v]].first;
     for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
       const NodeId u = g.targets_[e];
-      if (changed(u)) continue;
-      const uint32_t f = f0 + (e - g.offsets_[v]);
-      EdgeId from = flat_src[f];
-      if (from == kNone) {  // v's list was rescanned: the old edge by a walk along the old list
-        while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
-        if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
-        from = oe++;
+      const uint32_t f = fv + (e - g.offsets_[v]);
+      const EdgeId from = flat_src[f];
+      if (!changed(u)) {
+        EdgeId src = from;
+        if (src == kNone) {  // v's list was rescanned: the old edge by a walk along the old list
+          while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
+          if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
+          src = oe++;
+        }
+        into_unchanged.push_back({e, old.reverse_[src], src, f});
+        continue;
       }
-      into_unchanged.push_back({e, old.reverse_[from], from, f});
+      if (u < v) continue;  // done from u's list
+      // Edges between two changed lists: the reverse where the old one went, or among the
+      // edges the other list gained, or by its angular order.
+      const uint32_t lu = list_of[u];
+      EdgeId lo;
+      if (from != kNone && pos_base[u] != kNone) {  // both merged and the edge an old one
+        const EdgeId r = old.reverse_[from];
+        const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
+        if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
+        lo = g.offsets_[u] + rel;
+      } else if (pos_base[u] != kNone) {
+        // An edge v's list gained: u's merged list gained it too, among a few added entries.
+        lo = g.ends_[u];
+        for (uint32_t i = extra_begin[lu]; i < extra_begin[lu + 1]; ++i)
+          if (flat[extra_flat[i]] == v) {
+            lo = g.offsets_[u] + (extra_flat[i] - lists[lu].first);
+            break;
+          }
+      } else {
+        const Point pu = g.nodes_[u].point(), d = pv - pu;
+        const AngleLess order{-g.nodes_[u].quadrant.dir()};
+        lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
+      }
+      if (lo >= g.ends_[u] || g.targets_[lo] != v)
+        throw std::logic_error("graph update: an edge without its reverse");
+      g.reverse_[e] = lo;
+      g.reverse_[lo] = e;
+      set_range(e, range[lists[lu].first + (lo - g.offsets_[u])]);
+      set_range(lo, range[f]);
     }
   }
   {
@@ -1268,35 +1312,6 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
       set_range(lo, range[f]);
       written_single.push_back(lo);
-    }
-  }
-  for (NodeId v = 0; v < n; ++v) {
-    if (!changed(v)) continue;
-    const Point pv = g.nodes_[v].point();
-    const uint32_t fv = lists[list_of[v]].first;
-    // Edges between two changed lists: the reverse by the other list's angular order.
-    for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
-      const NodeId u = g.targets_[e];
-      if (!changed(u) || u < v) continue;  // unchanged: above; u < v: done from u's list
-      // Both lists merged from old ones and the edge an old one: where its old reverse went.
-      const EdgeId from = flat_src[fv + (e - g.offsets_[v])];
-      EdgeId lo;
-      if (from != kNone && pos_base[u] != kNone) {
-        const EdgeId r = old.reverse_[from];
-        const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
-        if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
-        lo = g.offsets_[u] + rel;
-      } else {
-        const Point pu = g.nodes_[u].point(), d = pv - pu;
-        const AngleLess order{-g.nodes_[u].quadrant.dir()};
-        lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
-      }
-      if (lo >= g.ends_[u] || g.targets_[lo] != v)
-        throw std::logic_error("graph update: an edge without its reverse");
-      g.reverse_[e] = lo;
-      g.reverse_[lo] = e;
-      set_range(e, range[lists[list_of[u]].first + (lo - g.offsets_[u])]);
-      set_range(lo, range[fv + (e - g.offsets_[v])]);
     }
   }
   // ---- what the graph now is ----
