@@ -25,7 +25,8 @@ constexpr NodeId kNone = std::numeric_limits<NodeId>::max();
 // A rectangle of cells [x0, x1] x [y0, y1] (inclusive) holding changed cells.
 struct Area {
   int x0, y0, x1, y1;
-  bool freed = false;  // some cell in it became free
+  bool freed = false;    // some cell in it became free
+  bool blocked = false;  // some cell in it became blocked
   // The closed rectangle in doubled coordinates.
   int64_t X0() const { return 2 * int64_t{x0}; }
   int64_t Y0() const { return 2 * int64_t{y0}; }
@@ -58,7 +59,7 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
   for (const auto& [c, freed] : changes) {
     const auto [it, fresh] = tiles.try_emplace({c.x / kTile, c.y / kTile}, areas.size());
     if (fresh) {
-      areas.push_back({c.x, c.y, c.x, c.y, freed});
+      areas.push_back({c.x, c.y, c.x, c.y, freed, !freed});
       continue;
     }
     Area& a = areas[it->second];
@@ -67,12 +68,13 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
     a.x1 = std::max(a.x1, c.x);
     a.y1 = std::max(a.y1, c.y);
     a.freed = a.freed || freed;
+    a.blocked = a.blocked || !freed;
   }
   if (areas.size() > kMaxAreas) {
     Area all = areas[0];
     for (const Area& a : areas)
       all = {std::min(all.x0, a.x0), std::min(all.y0, a.y0), std::max(all.x1, a.x1),
-             std::max(all.y1, a.y1), all.freed || a.freed};
+             std::max(all.y1, a.y1), all.freed || a.freed,   all.blocked || a.blocked};
     return {all};
   }
   for (bool merged = true; merged;) {
@@ -84,7 +86,7 @@ std::vector<Area> group_changes(const std::vector<std::pair<Cell, bool>>& change
         if (a.x0 - 1 <= b.x1 + 1 && b.x0 - 1 <= a.x1 + 1 && a.y0 - 1 <= b.y1 + 1 &&
             b.y0 - 1 <= a.y1 + 1) {
           a = {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1),
-               std::max(a.y1, b.y1), a.freed || b.freed};
+               std::max(a.y1, b.y1), a.freed || b.freed,   a.blocked || b.blocked};
           areas.erase(areas.begin() + std::ptrdiff_t(j));
           merged = true;
           break;
@@ -782,10 +784,24 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   added.clear();
   std::vector<uint8_t>& touched = s.touched;  // a list that may have changed
   touched.assign(n, 0);
-  // Old edges through an area between corners away from the areas: dropped when the area has
-  // freed cells (the cone scans below find them again if they are still edges), else kept when
-  // still legal (blocking cells adds no legal segment and leaves the ends' quadrants). Edges to
-  // an old corner at an area are left to the scans from the area corners. Only the edges in the
+  // Old edges through an area between corners away from the areas. Where cells were only freed
+  // they are all kept (freeing cells never makes a legal segment illegal, and their ends keep
+  // their quadrants; the cone scans below find them again, and the merge keeps the old entry),
+  // so only the lists with an edge to an old corner at the area are looked for, in that corner's
+  // list (edges to an old corner at an area are left to the scans from the area corners).
+  for (const Area& a : areas) {
+    if (a.blocked) continue;
+    for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
+      for (int vx = a.x0; vx <= a.x1 + 1; ++vx) {
+        const int64_t u = old.node_at(vx, vy);
+        if (u < 0) continue;
+        for (EdgeId e = old.offsets_[size_t(u)]; e < old.ends_[size_t(u)]; ++e)
+          if (const NodeId w = to_new[old.targets_[e]]; w != kNone) touched[w] = 1;
+      }
+  }
+  // Through an area with blocked cells: dropped when the area also has freed cells (the cone
+  // scans below find them again if they are still edges), else kept when still legal
+  // (blocking cells adds no legal segment and leaves the ends' quadrants). Only the edges in the
   // cone from u toward the area are looked at: a contiguous (circular) part of u's list.
   const auto check = [&](size_t u, EdgeId e) {
     const NodeId v = old.targets_[e];
@@ -852,6 +868,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     };
     const TangentGraph::Reach& reach = old.reach_[u];
     for (const Area& a : areas) {
+      if (!a.blocked) continue;
       // Every edge at u lies in its box: most boxes miss the area.
       if (reach.x0 > a.x1 + 1 || reach.x1 < a.x0 || reach.y0 > a.y1 + 1 || reach.y1 < a.y0)
         continue;
@@ -1086,10 +1103,17 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       // Where each added edge goes in the old list (binary searches: usually one or two edges
       // are added to a long list), then the old list with them merged in.
       at.clear();
+      size_t kept = 0;
       for (const NodeId w : extra) {
-        at.push_back(list_position(old, order, pu, g.nodes_[w].point() - pu,
-                                   at.empty() ? b0 : at.back(), b1));
+        const EdgeId p = list_position(old, order, pu, g.nodes_[w].point() - pu,
+                                       at.empty() ? b0 : at.back(), b1);
+        // An old edge found again (through an area where cells were only freed): the old
+        // entry stays.
+        if (p < b1 && to_new[old.targets_[p]] == w && !at_area[w] && !gone[w]) continue;
+        at.push_back(p);
+        extra[kept++] = w;
       }
+      extra.resize(kept);
       for (EdgeId e = b0; e < b1; ++e) {
         while (x < extra.size() && at[x] == e) {
           extra_k.push_back(uint32_t(k));
