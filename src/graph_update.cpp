@@ -784,13 +784,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   added.clear();
   std::vector<uint8_t>& touched = s.touched;  // a list that may have changed
   touched.assign(n, 0);
-  // Old edges through an area between corners away from the areas. Where cells were only freed
-  // they are all kept (freeing cells never makes a legal segment illegal, and their ends keep
-  // their quadrants; the cone scans below find them again, and the merge keeps the old entry),
-  // so only the lists with an edge to an old corner at the area are looked for, in that corner's
-  // list (edges to an old corner at an area are left to the scans from the area corners).
+  // The lists with an edge to an old corner at an area, found in that corner's list: those
+  // edges are left to the scans from the area corners.
   for (const Area& a : areas) {
-    if (a.blocked) continue;
     for (int vy = a.y0; vy <= a.y1 + 1; ++vy)
       for (int vx = a.x0; vx <= a.x1 + 1; ++vx) {
         const int64_t u = old.node_at(vx, vy);
@@ -799,18 +795,19 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
           if (const NodeId w = to_new[old.targets_[e]]; w != kNone) touched[w] = 1;
       }
   }
+  // Old edges through an area between corners away from the areas. Where cells were only freed
+  // they are all kept (freeing cells never makes a legal segment illegal, and their ends keep
+  // their quadrants; the cone scans below find them again, and the merge keeps the old entry).
   // Through an area with blocked cells: dropped when the area also has freed cells (the cone
   // scans below find them again if they are still edges), else kept when still legal
-  // (blocking cells adds no legal segment and leaves the ends' quadrants). Only the edges in the
-  // cone from u toward the area are looked at: a contiguous (circular) part of u's list.
-  const auto check = [&](size_t u, EdgeId e) {
+  // (blocking cells adds no legal segment and leaves the ends' quadrants). They are found from
+  // their ends that are not below the area (one end of each is not), each in the cone from u
+  // toward the area: a contiguous (circular) part of u's list.
+  const auto check = [&](size_t u, EdgeId e, const Area& area) {
     const NodeId v = old.targets_[e];
     const NodeId nu = to_new[u], nv = to_new[v];
-    if (nv == kNone || at_area[nv]) {
-      touched[nu] = 1;
-      return;
-    }
-    if (v < u) return;  // found from v too
+    if (nv == kNone || at_area[nv]) return;
+    if (v < u && old.nodes_[v].vy <= area.y1 + 1) return;  // found from v too
     const Point pu = old.nodes_[u].point(), pv = old.nodes_[v].point();
     bool through = false, through_freed = false;
     for (const Area& a : areas)
@@ -868,7 +865,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     };
     const TangentGraph::Reach& reach = old.reach_[u];
     for (const Area& a : areas) {
-      if (!a.blocked) continue;
+      if (!a.blocked || old.nodes_[u].vy > a.y1 + 1)
+        continue;  // below it: found from the other end
       // Every edge at u lies in its box: most boxes miss the area.
       if (reach.x0 > a.x1 + 1 || reach.x1 < a.x0 || reach.y0 > a.y1 + 1 || reach.y1 < a.y0)
         continue;
@@ -887,11 +885,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       };
       const EdgeId from = first_not_before(lo);
       if (order(hi, lo)) {  // the cone wraps past the list's start
-        for (EdgeId e = from; e < b1; ++e) check(u, e);
+        for (EdgeId e = from; e < b1; ++e) check(u, e, a);
         if (b0 < b1 && !past_hi(b0))
-          for (EdgeId e = b0, to = first_after(hi); e < to; ++e) check(u, e);
+          for (EdgeId e = b0, to = first_after(hi); e < to; ++e) check(u, e, a);
       } else if (from < b1 && !past_hi(from)) {
-        for (EdgeId e = from, to = first_after(hi); e < to; ++e) check(u, e);
+        for (EdgeId e = from, to = first_after(hi); e < to; ++e) check(u, e, a);
       }
     }
   }
@@ -1183,11 +1181,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // the second-half edges at angles below t + 180, a prefix of the second half growing with t;
   // one in the second half those of the first half above t - 180, a suffix starting later as t
   // grows. So each boundary only moves forward along the list (the same taut_turn tests).
-  // r[e] is the range of the reverse of v's out-edge e, written with the reverses below (they
-  // lie all over the arrays: each of their slots is visited once).
+  // range[f + i] is the range of the reverse of the i-th edge of v's list, whose entries start
+  // at `flat` entry f; it is written with the reverses below (they lie all over the arrays:
+  // each of their slots is visited once).
   std::vector<std::pair<EdgeId, EdgeId>>& range = s.range;
   range.resize(flat.size());
-  const auto sweep = [&](NodeId v, std::pair<EdgeId, EdgeId>* r) {
+  const auto sweep = [&](NodeId v, uint32_t f) {
     const Node& nv = g.nodes_[v];
     const Point pv = nv.point();
     const AngleLess order{-nv.quadrant.dir()};
@@ -1201,13 +1200,13 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     for (EdgeId e = b0; e < mid; ++e) {  // successors [mid, p)
       const Point from = g.nodes_[g.targets_[e]].point();
       while (p < b1 && taut(from, p)) ++p;
-      r[e] = {mid, p};
+      range[f + (e - b0)] = {mid, p};
     }
     p = b0;
     for (EdgeId e = mid; e < b1; ++e) {  // successors [p, mid)
       const Point from = g.nodes_[g.targets_[e]].point();
       while (p < mid && !taut(from, p)) ++p;
-      r[e] = {p, mid};
+      range[f + (e - b0)] = {p, mid};
     }
   };
   for (NodeId u = 0; u < n; ++u) {
@@ -1239,7 +1238,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                std::max(reach.y1, nv.vy)};
     }
     g.reach_[u] = reach;
-    sweep(u, range.data() + b - g.offsets_[u]);
+    sweep(u, b);
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
   // Edges of unchanged lists to a node that moved to another id: their targets.
