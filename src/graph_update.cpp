@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "angle_order.hpp"
@@ -189,6 +191,29 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
   at[0] = 0;
 }
 
+// Slots to copy (a scattered one counting 4) from which the edge arrays of the graph an update
+// is made in are brought up to date on a second thread: below, starting one costs more than
+// the copy.
+constexpr size_t kParallelSync = size_t{1} << 17;
+// Entries of the changed lists from which the work on them is split over two threads.
+constexpr size_t kParallelLists = size_t{1} << 15;
+// Cones to search for old edges through the areas from which they are split over two threads.
+constexpr size_t kParallelCones = 1024;
+
+// part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
+// a second thread, waited for (also when the first part throws; the second's exception is then
+// dropped, else rethrown).
+template <class Part>
+void run_in_parts(bool two, size_t split, size_t end, Part&& part) {
+  if (!two) {
+    part(0, size_t{0}, end);
+    return;
+  }
+  std::future<void> other = std::async(std::launch::async, [&] { part(1, split, end); });
+  part(0, size_t{0}, split);
+  other.get();
+}
+
 // The length, in cells, of the pieces an area's sides are cut into for scan_from_piece: the
 // longer, the fewer scans but the more corners each may report (8 did best on the London maps,
 // with 2 to 32 tried).
@@ -357,7 +382,11 @@ struct UpdateScratch {
       extra_begin;
   std::vector<NodeId> removed_to, added_to;
   std::vector<std::pair<uint32_t, uint32_t>> lists;
-  std::vector<Into> into_unchanged;
+  std::vector<Into> into_unchanged[2];  // per thread
+  std::vector<EdgeId> singles[2];       // per thread
+  std::vector<NodeId> changed_nodes;
+  std::vector<std::pair<NodeId, uint32_t>> cones;           // (old node, area)
+  std::vector<std::pair<NodeId, NodeId>> removed_parts[2];  // per thread
   std::vector<std::pair<EdgeId, EdgeId>> range;
   PieceScan piece_scan;
   VisibilityScanner::ScanBuffer buf;
@@ -377,7 +406,7 @@ class GraphUpdater {
  public:
   static TangentGraph run(const TangentGraph& old, const Grid& grid,
                           const std::vector<std::pair<Cell, bool>>& changes, UpdateStats& stats,
-                          TangentGraph* spare);
+                          TangentGraph* spare, unsigned threads);
   // The planes of the changed map: the old graph's copied (into g's memory when it has some)
   // and the bits at the changed cells and their vertices set anew.
   // With `synced` (the delta between g and old, whose edge arrays sync_edges made equal), g's
@@ -392,8 +421,17 @@ class GraphUpdater {
   // The first inconsistency of a graph's layout (lists in their slots and disjoint, the node
   // lookup, every reverse and successor range inside the right list), or "".
   static std::string layout_difference(const TangentGraph& g);
-  // Returns the deltas it copied by (empty: it copied everything; a null entry: nothing).
-  static std::vector<const UpdateDelta*> sync_edges(TangentGraph& g, const TangentGraph& old);
+  // How g's edge arrays are made equal to old's: by the deltas in `used` (empty: copy
+  // everything; a null entry: nothing to copy), the slots from `had` on copied whole; `work`
+  // counts the slots to copy.
+  struct SyncPlan {
+    std::vector<const UpdateDelta*> used;
+    size_t had = 0, work = 0;
+  };
+  static SyncPlan plan_sync(const TangentGraph& g, const TangentGraph& old);
+  // Carries out a plan; touches only g's edge arrays (it may run beside the update's other
+  // work, which reads old and writes elsewhere until the lists are written).
+  static void run_sync(TangentGraph& g, const TangentGraph& old, const SyncPlan& plan);
   static void reserve_edges(TangentGraph& g, size_t slots);
   // The first edge of [lo, hi), a run of h's list around pu in `order`, whose direction from pu
   // is not before d: where an edge of direction d is, or would go (a binary search).
@@ -531,9 +569,10 @@ void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
   g.reverse_.reserve(room);
 }
 
-// Makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
-// updated from old, only the slots the later of the two changed are copied (its delta).
-std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const TangentGraph& old) {
+// What makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
+// updated from old (up to two levels each way), only the slots the deltas on the way changed
+// are copied, and the slots beyond the common ancestor's.
+GraphUpdater::SyncPlan GraphUpdater::plan_sync(const TangentGraph& g, const TangentGraph& old) {
   // The graphs g and old came from, up to two levels each, with the deltas on the way: where the
   // two chains meet, g and old differ only in those deltas' slots and the slots beyond the
   // common ancestor's.
@@ -563,21 +602,37 @@ std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const 
       }
     if (lg) break;
   }
+  SyncPlan plan;
+  const size_t m = old.targets_.size();
   if (!lg) {
+    plan.work = m;
+    return plan;
+  }
+  plan.used = lg->deltas;
+  plan.used.insert(plan.used.end(), lo->deltas.begin(), lo->deltas.end());
+  size_t ancestor = m;  // the common ancestor's slots: those of the last parent on either path
+  if (!lg->deltas.empty()) ancestor = lg->deltas.back()->parent_slots;
+  if (!lo->deltas.empty()) ancestor = lo->deltas.back()->parent_slots;
+  plan.had = std::min({g.targets_.size(), m, ancestor});
+  plan.work = m - plan.had;
+  for (const UpdateDelta* d : plan.used) {
+    for (const auto& [a, b] : d->ranges) plan.work += b - a;
+    plan.work += 4 * d->singles.size() + d->retargeted.size();  // scattered: a miss each
+  }
+  if (plan.used.empty()) plan.used.push_back(nullptr);  // nothing to copy (g is a copy of old)
+  return plan;
+}
+
+void GraphUpdater::run_sync(TangentGraph& g, const TangentGraph& old, const SyncPlan& plan) {
+  if (plan.used.empty()) {
     reserve_edges(g, old.targets_.size());
     g.targets_.assign(old.targets_.begin(), old.targets_.end());
     g.lengths_.assign(old.lengths_.begin(), old.lengths_.end());
     g.succ_.assign(old.succ_.begin(), old.succ_.end());
     g.reverse_.assign(old.reverse_.begin(), old.reverse_.end());
-    return {};
+    return;
   }
-  std::vector<const UpdateDelta*> used = lg->deltas;
-  used.insert(used.end(), lo->deltas.begin(), lo->deltas.end());
-  const size_t m = old.targets_.size();
-  size_t ancestor = m;  // the common ancestor's slots: those of the last parent on either path
-  if (!lg->deltas.empty()) ancestor = lg->deltas.back()->parent_slots;
-  if (!lo->deltas.empty()) ancestor = lo->deltas.back()->parent_slots;
-  const size_t had = std::min({g.targets_.size(), m, ancestor});
+  const size_t m = old.targets_.size(), had = plan.had;
   g.targets_.resize(m);
   g.lengths_.resize(m);
   g.succ_.resize(2 * m);
@@ -588,7 +643,8 @@ std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const 
     std::copy(old.succ_.begin() + 2 * a, old.succ_.begin() + 2 * b, g.succ_.begin() + 2 * a);
     std::copy(old.reverse_.begin() + a, old.reverse_.begin() + b, g.reverse_.begin() + a);
   };
-  for (const UpdateDelta* d : used) {
+  for (const UpdateDelta* d : plan.used) {
+    if (!d) continue;
     for (const auto& [a, b] : d->ranges)
       if (a < had) copy(a, std::min<size_t>(b, had));
     constexpr size_t kAhead = 16;  // the singles lie all over the arrays: fetched ahead
@@ -610,14 +666,12 @@ std::vector<const UpdateDelta*> GraphUpdater::sync_edges(TangentGraph& g, const 
     for (const EdgeId e : d->retargeted)
       if (e < had) g.targets_[e] = old.targets_[e];
   }
-  if (had < m) copy(had, m);                  // slots the common ancestor did not have
-  if (used.empty()) used.push_back(nullptr);  // synced, nothing to copy (g is a copy of old)
-  return used;
+  if (had < m) copy(had, m);  // slots the common ancestor did not have
 }
 
 TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                                const std::vector<std::pair<Cell, bool>>& changes,
-                               UpdateStats& stats, TangentGraph* spare) {
+                               UpdateStats& stats, TangentGraph* spare, unsigned threads) {
   const std::vector<Area> areas = group_changes(changes);
   stats.changed_cells = changes.size();
   stats.areas = areas.size();
@@ -630,8 +684,16 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   UpdateScratch& s = *g.scratch_.memory;
   // The spare's delta (when it is old's child) is dropped with the spare below: held meanwhile.
   const std::shared_ptr<const UpdateDelta> spare_delta = g.delta_;
-  const std::vector<const UpdateDelta*> synced = sync_edges(g, old);
-  patch_geometry(g, old, grid, changes, synced);
+  // g's edge arrays made old's: a large copy on a second thread, beside the work up to the
+  // writing of the lists (which reads old and writes none of g's edge arrays).
+  const SyncPlan plan = plan_sync(g, old);
+  std::future<void> syncing;  // declared after g: waited for before g is destroyed
+  const bool threaded = threads >= 2 || (threads == 0 && std::thread::hardware_concurrency() >= 2);
+  if (threaded && plan.work >= kParallelSync)
+    syncing = std::async(std::launch::async, [&] { run_sync(g, old, plan); });
+  else
+    run_sync(g, old, plan);
+  patch_geometry(g, old, grid, changes, plan.used);
   g.version_ = std::make_shared<const char>();
   g.nodes_ = old.nodes_;
   g.offsets_ = old.offsets_;
@@ -803,7 +865,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // (blocking cells adds no legal segment and leaves the ends' quadrants). They are found from
   // their ends that are not below the area (one end of each is not), each in the cone from u
   // toward the area: a contiguous (circular) part of u's list.
-  const auto check = [&](size_t u, EdgeId e, const Area& area) {
+  const auto check = [&](size_t u, EdgeId e, const Area& area,
+                         std::vector<std::pair<NodeId, NodeId>>& out, size_t& checked) {
     const NodeId v = old.targets_[e];
     const NodeId nu = to_new[u], nv = to_new[v];
     if (nv == kNone || at_area[nv]) return;
@@ -816,7 +879,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         through_freed = through_freed || a.freed;
       }
     if (!through) return;
-    ++stats.checked_edges;
+    ++checked;
     // Legal before; only the areas' cells changed, so only the tests there can fail now.
     bool legal = !through_freed;
     const int64_t adx = pv.x > pu.x ? pv.x - pu.x : pu.x - pv.x;
@@ -830,69 +893,94 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                                                {pv.y, pv.x}, a.y0, a.x0, a.y1, a.x1);
     }
     if (!legal) {
-      removed.push_back({nu, nv});
-      removed.push_back({nv, nu});
-      touched[nu] = touched[nv] = 1;
+      out.push_back({nu, nv});
+      out.push_back({nv, nu});
     }
   };
+  // The cones to search: u away from the areas, not below the area (found from the other end)
+  // and its box, which holds every edge at it, meeting the area (most miss it).
+  std::vector<std::pair<NodeId, uint32_t>>& cones = s.cones;
+  cones.clear();
   for (size_t u = 0; u < n0; ++u) {
     const NodeId nu = to_new[u];
     if (nu == kNone || at_area[nu]) continue;
-    const Point pu = old.nodes_[u].point();
-    const AngleLess order{-old.nodes_[u].quadrant.dir()};
-    const EdgeId b0 = old.offsets_[u], b1 = old.ends_[u];
-    const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
-      EdgeId lo = b0, hi = b1;
-      while (lo < hi) {
-        const EdgeId m = lo + (hi - lo) / 2;
-        if (order(old.nodes_[old.targets_[m]].point() - pu, d))
-          lo = m + 1;
-        else
-          hi = m;
-      }
-      return lo;
-    };
-    const auto first_after = [&](Point d) {  // first edge whose angle is above d's
-      EdgeId lo = b0, hi = b1;
-      while (lo < hi) {
-        const EdgeId m = lo + (hi - lo) / 2;
-        if (!order(d, old.nodes_[old.targets_[m]].point() - pu))
-          lo = m + 1;
-        else
-          hi = m;
-      }
-      return lo;
-    };
     const TangentGraph::Reach& reach = old.reach_[u];
-    for (const Area& a : areas) {
-      if (!a.blocked || old.nodes_[u].vy > a.y1 + 1)
-        continue;  // below it: found from the other end
-      // Every edge at u lies in its box: most boxes miss the area.
+    for (uint32_t k = 0; k < areas.size(); ++k) {
+      const Area& a = areas[k];
+      if (!a.blocked || old.nodes_[u].vy > a.y1 + 1) continue;
       if (reach.x0 > a.x1 + 1 || reach.x1 < a.x0 || reach.y0 > a.y1 + 1 || reach.y1 < a.y0)
         continue;
-      // u lies outside the closed rectangle, so its directions span less than 180 degrees:
-      // from the corner with every other one counter-clockwise of it to the opposite extreme.
-      const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
-                          Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
-      Point lo = c[0], hi = c[0];
-      for (const Point& d : c) {
-        if (cross(lo, d) < 0) lo = d;
-        if (cross(hi, d) > 0) hi = d;
-      }
-      // Most cones hold no edge: the first edge at or after lo already lies past hi.
-      const auto past_hi = [&](EdgeId e) {
-        return order(hi, old.nodes_[old.targets_[e]].point() - pu);
-      };
-      const EdgeId from = first_not_before(lo);
-      if (order(hi, lo)) {  // the cone wraps past the list's start
-        for (EdgeId e = from; e < b1; ++e) check(u, e, a);
-        if (b0 < b1 && !past_hi(b0))
-          for (EdgeId e = b0, to = first_after(hi); e < to; ++e) check(u, e, a);
-      } else if (from < b1 && !past_hi(from)) {
-        for (EdgeId e = from, to = first_after(hi); e < to; ++e) check(u, e, a);
-      }
+      cones.push_back({NodeId(u), k});
     }
   }
+  size_t checked[2] = {0, 0};
+  s.removed_parts[1].clear();
+  run_in_parts(
+      threaded && cones.size() >= kParallelCones, cones.size() / 2, cones.size(),
+      [&](int t, size_t i0, size_t i1) {
+        std::vector<std::pair<NodeId, NodeId>>& out = s.removed_parts[t];
+        out.clear();
+        for (size_t i = i0; i < i1; ++i) {
+          const size_t u = cones[i].first;
+          const Area& a = areas[cones[i].second];
+          const Point pu = old.nodes_[u].point();
+          const AngleLess order{-old.nodes_[u].quadrant.dir()};
+          const EdgeId b0 = old.offsets_[u], b1 = old.ends_[u];
+          const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
+            EdgeId lo = b0, hi = b1;
+            while (lo < hi) {
+              const EdgeId m = lo + (hi - lo) / 2;
+              if (order(old.nodes_[old.targets_[m]].point() - pu, d))
+                lo = m + 1;
+              else
+                hi = m;
+            }
+            return lo;
+          };
+          const auto first_after = [&](Point d) {  // first edge whose angle is above d's
+            EdgeId lo = b0, hi = b1;
+            while (lo < hi) {
+              const EdgeId m = lo + (hi - lo) / 2;
+              if (!order(d, old.nodes_[old.targets_[m]].point() - pu))
+                lo = m + 1;
+              else
+                hi = m;
+            }
+            return lo;
+          };
+          {
+            // u lies outside the closed rectangle, so its directions span less than 180 degrees:
+            // from the corner with every other one counter-clockwise of it to the opposite extreme.
+            const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
+                                Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
+            Point lo = c[0], hi = c[0];
+            for (const Point& d : c) {
+              if (cross(lo, d) < 0) lo = d;
+              if (cross(hi, d) > 0) hi = d;
+            }
+            // Most cones hold no edge: the first edge at or after lo already lies past hi.
+            const auto past_hi = [&](EdgeId e) {
+              return order(hi, old.nodes_[old.targets_[e]].point() - pu);
+            };
+            const EdgeId from = first_not_before(lo);
+            if (order(hi, lo)) {  // the cone wraps past the list's start
+              for (EdgeId e = from; e < b1; ++e) check(u, e, a, out, checked[t]);
+              if (b0 < b1 && !past_hi(b0))
+                for (EdgeId e = b0, to = first_after(hi); e < to; ++e)
+                  check(u, e, a, out, checked[t]);
+            } else if (from < b1 && !past_hi(from)) {
+              for (EdgeId e = from, to = first_after(hi); e < to; ++e)
+                check(u, e, a, out, checked[t]);
+            }
+          }
+        }
+      });
+  stats.checked_edges += checked[0] + checked[1];
+  for (const auto& part : s.removed_parts)
+    for (const auto& [a, b] : part) {
+      removed.push_back({a, b});
+      touched[a] = 1;
+    }
   VisibilityScanner::ScanBuffer& buf = s.buf;
   const VisibilityScanner& scanner = g.scanner_;
   // Every direction from the corners at the areas (the tangent ones: the two side quadrants of
@@ -1154,6 +1242,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     ++stats.changed_lists;
   }
 
+  if (syncing.valid()) syncing.get();
   // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, at
   // the end of the arrays), the edges into them given their reverses and successor ranges;
   // everything else stays where it is ----
@@ -1209,38 +1298,62 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       range[f + (e - b0)] = {p, mid};
     }
   };
+  // The changed lists' slots: the old one, or a new one at the end when a list outgrows it.
+  std::vector<NodeId>& changed_nodes = s.changed_nodes;
+  changed_nodes.clear();
   for (NodeId u = 0; u < n; ++u) {
     if (!changed(u)) continue;
-    const uint32_t b = lists[list_of[u]].first, len = lists[list_of[u]].second - b;
+    changed_nodes.push_back(u);
+    const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
     if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) {  // a new slot at the end, with room
       const uint64_t at = g.targets_.size(), cap = uint64_t{len} + len / 8 + 4;
       grow(size_t(at + cap));
       g.offsets_[u] = EdgeId(at);
       g.slot_end_[u] = EdgeId(at + cap);
     }
-    EdgeId e = g.offsets_[u];
-    g.ends_[u] = e + len;
-    written.push_back({e, e + len});
-    const Node& nu = g.nodes_[u];
-    const Point pu = nu.point();
-    TangentGraph::Reach reach{nu.vx, nu.vy, nu.vx, nu.vy};
-    for (uint32_t i = b; i < b + len; ++i, ++e) {
-      const NodeId v = flat[i];
-      g.targets_[e] = v;
-      const Node& nv = g.nodes_[v];
-      if (const EdgeId from = flat_src[i]; from != kNone) {
-        g.lengths_[e] = old.lengths_[from];  // the same ends, the same formula
-      } else {
-        const Point d = nv.point() - pu;
-        g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
-      }
-      reach = {std::min(reach.x0, nv.vx), std::min(reach.y0, nv.vy), std::max(reach.x1, nv.vx),
-               std::max(reach.y1, nv.vy)};
-    }
-    g.reach_[u] = reach;
-    sweep(u, b);
+    g.ends_[u] = g.offsets_[u] + len;
+    written.push_back({g.offsets_[u], g.ends_[u]});
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
+  // The work on the changed lists, over the lists [i0, i1) of changed_nodes: all of them on
+  // this thread, or (many entries) split in two by entries, the second part on another thread.
+  // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
+  // an edge between two changed lists is written from its end with the lower id).
+  size_t split = changed_nodes.size();
+  const bool two = threaded && flat.size() >= kParallelLists;
+  if (two) {
+    size_t entries = 0;
+    for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {
+      const auto [f0, f1] = lists[list_of[changed_nodes[split]]];
+      entries += f1 - f0;
+    }
+  }
+  const auto in_parts = [&](auto&& part) { run_in_parts(two, split, changed_nodes.size(), part); };
+  in_parts([&](int, size_t i0, size_t i1) {
+    for (size_t c = i0; c < i1; ++c) {
+      const NodeId u = changed_nodes[c];
+      const uint32_t b = lists[list_of[u]].first;
+      const Node& nu = g.nodes_[u];
+      const Point pu = nu.point();
+      TangentGraph::Reach reach{nu.vx, nu.vy, nu.vx, nu.vy};
+      uint32_t i = b;
+      for (EdgeId e = g.offsets_[u]; e < g.ends_[u]; ++i, ++e) {
+        const NodeId v = flat[i];
+        g.targets_[e] = v;
+        const Node& nv = g.nodes_[v];
+        if (const EdgeId from = flat_src[i]; from != kNone) {
+          g.lengths_[e] = old.lengths_[from];  // the same ends, the same formula
+        } else {
+          const Point d = nv.point() - pu;
+          g.lengths_[e] = 0.5 * std::sqrt(double(dot(d, d)));
+        }
+        reach = {std::min(reach.x0, nv.vx), std::min(reach.y0, nv.vy), std::max(reach.x1, nv.vx),
+                 std::max(reach.y1, nv.vy)};
+      }
+      g.reach_[u] = reach;
+      sweep(u, b);
+    }
+  });
   // Edges of unchanged lists to a node that moved to another id: their targets.
   for (const auto& [from, to] : moved)
     for (EdgeId oe = old.offsets_[from]; oe < old.ends_[from]; ++oe) {
@@ -1261,64 +1374,68 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // slot: v's old and new lists are both in angular order, so one walk along the old list finds
   // each such edge's old counterpart; its reverse is read from there. Those reverses lie all
   // over the arrays, so they are all found first and their slots fetched ahead.
-  std::vector<UpdateScratch::Into>& into_unchanged = s.into_unchanged;
-  into_unchanged.clear();
-  for (NodeId v = 0; v < n; ++v) {
-    if (!changed(v)) continue;
-    const NodeId ov = to_old[v];
-    EdgeId oe = ov != kNone ? old.offsets_[ov] : 0;
-    const EdgeId oend = ov != kNone ? old.ends_[ov] : 0;
-    const Point pv = g.nodes_[v].point();
-    const uint32_t fv = lists[list_of[v]].first;
-    for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
-      const NodeId u = g.targets_[e];
-      const uint32_t f = fv + (e - g.offsets_[v]);
-      const EdgeId from = flat_src[f];
-      if (!changed(u)) {
-        EdgeId src = from;
-        if (src == kNone) {  // v's list was rescanned: the old edge by a walk along the old list
-          while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
-          if (oe == oend) throw std::logic_error("graph update: an unchanged list gained an edge");
-          src = oe++;
-        }
-        into_unchanged.push_back({e, old.reverse_[src], src, f});
-        continue;
-      }
-      if (u < v) continue;  // done from u's list
-      // Edges between two changed lists: the reverse where the old one went, or among the
-      // edges the other list gained, or by its angular order.
-      const uint32_t lu = list_of[u];
-      EdgeId lo;
-      if (from != kNone && pos_base[u] != kNone) {  // both merged and the edge an old one
-        const EdgeId r = old.reverse_[from];
-        const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
-        if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
-        lo = g.offsets_[u] + rel;
-      } else if (pos_base[u] != kNone) {
-        // An edge v's list gained: u's merged list gained it too, among a few added entries.
-        lo = g.ends_[u];
-        for (uint32_t i = extra_begin[lu]; i < extra_begin[lu + 1]; ++i)
-          if (flat[extra_flat[i]] == v) {
-            lo = g.offsets_[u] + (extra_flat[i] - lists[lu].first);
-            break;
+  s.singles[1].clear();  // left empty when everything runs on this thread
+  in_parts([&](int t, size_t i0, size_t i1) {
+    std::vector<UpdateScratch::Into>& into_unchanged = s.into_unchanged[t];
+    std::vector<EdgeId>& singles = s.singles[t];
+    into_unchanged.clear();
+    singles.clear();
+    for (size_t c = i0; c < i1; ++c) {
+      const NodeId v = changed_nodes[c];
+      const NodeId ov = to_old[v];
+      EdgeId oe = ov != kNone ? old.offsets_[ov] : 0;
+      const EdgeId oend = ov != kNone ? old.ends_[ov] : 0;
+      const Point pv = g.nodes_[v].point();
+      const uint32_t fv = lists[list_of[v]].first;
+      for (EdgeId e = g.offsets_[v]; e < g.ends_[v]; ++e) {
+        const NodeId u = g.targets_[e];
+        const uint32_t f = fv + (e - g.offsets_[v]);
+        const EdgeId from = flat_src[f];
+        if (!changed(u)) {
+          EdgeId src = from;
+          if (src == kNone) {  // v's list was rescanned: the old edge by a walk along the old one
+            while (oe < oend && to_new[old.targets_[oe]] != u) ++oe;
+            if (oe == oend)
+              throw std::logic_error("graph update: an unchanged list gained an edge");
+            src = oe++;
           }
-      } else {
-        const Point pu = g.nodes_[u].point(), d = pv - pu;
-        const AngleLess order{-g.nodes_[u].quadrant.dir()};
-        lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
+          into_unchanged.push_back({e, old.reverse_[src], src, f});
+          continue;
+        }
+        if (u < v) continue;  // done from u's list
+        // Edges between two changed lists: the reverse where the old one went, or among the
+        // edges the other list gained, or by its angular order.
+        const uint32_t lu = list_of[u];
+        EdgeId lo;
+        if (from != kNone && pos_base[u] != kNone) {  // both merged and the edge an old one
+          const EdgeId r = old.reverse_[from];
+          const EdgeId rel = pos[pos_base[u] + (r - old.offsets_[to_old[u]])];
+          if (rel == kNone) throw std::logic_error("graph update: an edge without its reverse");
+          lo = g.offsets_[u] + rel;
+        } else if (pos_base[u] != kNone) {
+          // An edge v's list gained: u's merged list gained it too, among a few added entries.
+          lo = g.ends_[u];
+          for (uint32_t i = extra_begin[lu]; i < extra_begin[lu + 1]; ++i)
+            if (flat[extra_flat[i]] == v) {
+              lo = g.offsets_[u] + (extra_flat[i] - lists[lu].first);
+              break;
+            }
+        } else {
+          const Point pu = g.nodes_[u].point(), d = pv - pu;
+          const AngleLess order{-g.nodes_[u].quadrant.dir()};
+          lo = list_position(g, order, pu, d, g.offsets_[u], g.ends_[u]);
+        }
+        if (lo >= g.ends_[u] || g.targets_[lo] != v)
+          throw std::logic_error("graph update: an edge without its reverse");
+        g.reverse_[e] = lo;
+        g.reverse_[lo] = e;
+        set_range(e, range[lists[lu].first + (lo - g.offsets_[u])]);
+        set_range(lo, range[f]);
       }
-      if (lo >= g.ends_[u] || g.targets_[lo] != v)
-        throw std::logic_error("graph update: an edge without its reverse");
-      g.reverse_[e] = lo;
-      g.reverse_[lo] = e;
-      set_range(e, range[lists[lu].first + (lo - g.offsets_[u])]);
-      set_range(lo, range[f]);
     }
-  }
-  {
     constexpr size_t kAhead = 16;
     const size_t k = into_unchanged.size();
-    written_single.reserve(written_single.size() + k);
+    singles.reserve(k);
     for (size_t i = 0; i < k; ++i) {
       if (i + kAhead < k) {
         const EdgeId f = into_unchanged[i + kAhead].lo;
@@ -1334,9 +1451,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       g.succ_[2 * size_t{e}] = old.succ_[2 * size_t{oe}];
       g.succ_[2 * size_t{e} + 1] = old.succ_[2 * size_t{oe} + 1];
       set_range(lo, range[f]);
-      written_single.push_back(lo);
+      singles.push_back(lo);
     }
-  }
+  });
+  for (const std::vector<EdgeId>& part : s.singles)
+    written_single.insert(written_single.end(), part.begin(), part.end());
   // ---- what the graph now is ----
   size_t live = 0;
   for (NodeId u = 0; u < n; ++u) live += g.ends_[u] - g.offsets_[u];
@@ -1376,7 +1495,8 @@ void diff_maps(const Grid& from, const Grid& to, std::vector<Cell>& blocked,
 }
 
 TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> blocked,
-                          std::span<const Cell> freed, UpdateStats* stats, TangentGraph* spare) {
+                          std::span<const Cell> freed, UpdateStats* stats, TangentGraph* spare,
+                          unsigned threads) {
   const Grid& old = graph.grid();
   Grid grid = old;
   std::vector<std::pair<Cell, bool>> changes;  // (cell, freed)
@@ -1410,7 +1530,7 @@ TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> block
   UpdateStats& s = stats ? *stats : local;
   s = {};
   if (changes.empty()) return graph;
-  return GraphUpdater::run(graph, grid, changes, s, spare);
+  return GraphUpdater::run(graph, grid, changes, s, spare, threads);
 }
 
 std::string GraphUpdater::layout_difference(const TangentGraph& g) {
@@ -1494,10 +1614,10 @@ std::string graph_difference(const TangentGraph& a_in, const TangentGraph& b_in)
 }
 
 TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid, UpdateStats* stats,
-                          TangentGraph* spare) {
+                          TangentGraph* spare, unsigned threads) {
   std::vector<Cell> blocked, freed;
   diff_maps(graph.grid(), new_grid, blocked, freed);
-  return update_graph(graph, blocked, freed, stats, spare);
+  return update_graph(graph, blocked, freed, stats, spare, threads);
 }
 
 }  // namespace taut

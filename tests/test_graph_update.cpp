@@ -269,9 +269,13 @@ TEST(GraphUpdate, RealMapBlocksAppearAndVanish) {
   EXPECT_TRUE(graph_difference(restored, base).empty());
 }
 
-TEST(GraphUpdate, SpareFromTheSameOriginEqualsAFreshBuild) {
+class SpareFromTheSameOrigin : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(SpareFromTheSameOrigin, EqualsAFreshBuild) {
   // The benchmark's loop: every update from one graph, each made in the memory of the result
-  // before (a graph updated from the same one): the spare's changed slots are copied back.
+  // before (a graph updated from the same one): the spare's changed slots are copied back, on
+  // the calling thread (1) or, when there are many, on a second one (2).
+  const unsigned threads = GetParam();
   const TangentGraph base = TangentGraph::build(load("Berlin_1_256"));
   std::mt19937 rng(7);
   TangentGraph spare;
@@ -283,7 +287,7 @@ TEST(GraphUpdate, SpareFromTheSameOriginEqualsAFreshBuild) {
       for (int x = x0; x < x0 + side; ++x)
         (base.grid().blocked(x, y) ? freed : blocked).push_back({x, y});
     UpdateStats stats;
-    TangentGraph next = update_graph(base, blocked, freed, &stats, &spare);
+    TangentGraph next = update_graph(base, blocked, freed, &stats, &spare, threads);
     EXPECT_FALSE(next.compact());
     EXPECT_GE(next.edge_slots(), 2 * next.edge_count());
     expect_equal(next, next.grid(), "step " + std::to_string(step));
@@ -308,11 +312,12 @@ TEST(GraphUpdate, SpareFromTheSameOriginEqualsAFreshBuild) {
   spare = TangentGraph();
   for (int round = 0; round < 2; ++round)
     for (size_t p = 0; p < places.size(); ++p) {
-      TangentGraph next = update_graph(blocked_graphs[p], {}, places[p], nullptr, &spare);
+      TangentGraph next = update_graph(blocked_graphs[p], {}, places[p], nullptr, &spare, threads);
       EXPECT_TRUE(graph_difference(next, base).empty()) << "place " << p << " round " << round;
       spare = std::move(next);
     }
 }
+INSTANTIATE_TEST_SUITE_P(GraphUpdate, SpareFromTheSameOrigin, ::testing::Values(1u, 2u));
 
 TEST(GraphUpdate, CompactedIsTheFreshBuildAndTheFileIsTheSame) {
   // Long sequences leave unused slots and renumbered nodes; compacted() (the graph file's

@@ -38,14 +38,19 @@ struct UpdateStats {
 /// before the previous update in a replanning loop): the result is made in its memory and
 /// *spare is left empty. Fresh memory costs page faults, which on the 2-core VM of the README's
 /// figures cost far more than the update itself (docs/dynamic.md).
+///
+/// `threads`: 1 does everything on the calling thread; 0 (all hardware threads, as for
+/// TangentGraph::build) or more lets a large update bring the spare's memory up to date on a
+/// second thread beside the rest (docs/dynamic.md). The result is the same.
 TangentGraph update_graph(const TangentGraph& graph, std::span<const Cell> blocked,
                           std::span<const Cell> freed, UpdateStats* stats = nullptr,
-                          TangentGraph* spare = nullptr);
+                          TangentGraph* spare = nullptr, unsigned threads = 0);
 
 /// The graph of `new_grid`, a map of the same size as graph.grid() (std::invalid_argument
 /// otherwise), from the cells in which the two differ.
 TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid,
-                          UpdateStats* stats = nullptr, TangentGraph* spare = nullptr);
+                          UpdateStats* stats = nullptr, TangentGraph* spare = nullptr,
+                          unsigned threads = 0);
 
 /// The cells blocked in `to` but not in `from` and those free in `to` but blocked in `from`, in
 /// row-major order. Throws std::invalid_argument when the sizes differ.
