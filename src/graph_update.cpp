@@ -48,6 +48,16 @@ struct Area {
               c = orient(p, q, {X0(), Y1()}), d = orient(p, q, {X1(), Y1()});
     return !((a > 0 && b > 0 && c > 0 && d > 0) || (a < 0 && b < 0 && c < 0 && d < 0));
   }
+  // The closed segment pq meets the open rectangle (its inside): the boxes overlap with some
+  // width, and the rectangle's corners lie strictly on both sides of the line.
+  bool crosses_inside(Point p, Point q) const {
+    if (std::max(p.x, q.x) <= X0() || std::min(p.x, q.x) >= X1() || std::max(p.y, q.y) <= Y0() ||
+        std::min(p.y, q.y) >= Y1())
+      return false;
+    const int a = orient(p, q, {X0(), Y0()}), b = orient(p, q, {X1(), Y0()}),
+              c = orient(p, q, {X0(), Y1()}), d = orient(p, q, {X1(), Y1()});
+    return (a > 0 || b > 0 || c > 0 || d > 0) && (a < 0 || b < 0 || c < 0 || d < 0);
+  }
 };
 
 // Groups changed cells into rectangles: the bounding box of the changes in each 16 x 16 tile,
@@ -510,16 +520,36 @@ void GraphUpdater::set_bits(TangentGraph& g, const Grid& grid,
     for (int k = 0; k < 4; ++k)
       frames[k].cells.set(k & 1 ? w - 1 - c.x : c.x, k & 2 ? h - 1 - c.y : c.y, blocked);
   }
-  // The vertices of the changed cells, each once (a block's inner ones belong to four cells).
-  std::vector<uint64_t> vertices;
-  vertices.reserve(4 * changes.size());
+  // The vertices of the changed cells, each once (a block's inner ones belong to four cells):
+  // marked over the box around the changes when it is not much larger than they are, else
+  // sorted.
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = -1, y1 = -1;
   for (const auto& change : changes) {
-    const Cell c = change.first;
-    for (int vy = c.y; vy <= c.y + 1; ++vy)
-      for (int vx = c.x; vx <= c.x + 1; ++vx)
-        vertices.push_back(uint64_t(uint32_t(vy)) << 32 | uint32_t(vx));
+    x0 = std::min(x0, change.first.x);
+    y0 = std::min(y0, change.first.y);
+    x1 = std::max(x1, change.first.x);
+    y1 = std::max(y1, change.first.y);
   }
-  if (changes.size() > 1) {
+  std::vector<uint64_t> vertices;
+  const size_t bw = size_t(x1 - x0) + 2, bh = size_t(y1 - y0) + 2;
+  if (!changes.empty() && bw * bh <= 16 * changes.size() + 64) {
+    std::vector<uint8_t> mark(bw * bh, 0);
+    for (const auto& change : changes) {
+      const size_t i = size_t(change.first.y - y0) * bw + size_t(change.first.x - x0);
+      mark[i] = mark[i + 1] = mark[i + bw] = mark[i + bw + 1] = 1;
+    }
+    for (size_t j = 0; j < bh; ++j)
+      for (size_t i = 0; i < bw; ++i)
+        if (mark[j * bw + i])
+          vertices.push_back(uint64_t(uint32_t(y0 + int(j))) << 32 | uint32_t(x0 + int(i)));
+  } else {
+    vertices.reserve(4 * changes.size());
+    for (const auto& change : changes) {
+      const Cell c = change.first;
+      for (int vy = c.y; vy <= c.y + 1; ++vy)
+        for (int vx = c.x; vx <= c.x + 1; ++vx)
+          vertices.push_back(uint64_t(uint32_t(vy)) << 32 | uint32_t(vx));
+    }
     std::sort(vertices.begin(), vertices.end());
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   }
@@ -865,6 +895,16 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // (blocking cells adds no legal segment and leaves the ends' quadrants). They are found from
   // their ends that are not below the area (one end of each is not), each in the cone from u
   // toward the area: a contiguous (circular) part of u's list.
+  // The areas whose cells are all blocked now (a block): a segment through the inside of one is
+  // illegal, only one along its sides or through a corner needs the walk.
+  std::vector<uint8_t> full(areas.size(), 0);
+  for (size_t k = 0; k < areas.size(); ++k) {
+    const Area& a = areas[k];
+    bool all = !a.freed;
+    for (int r = a.y0; all && r <= a.y1; ++r)
+      all = grid.cells().find_clear_in_row(r, a.x0, a.x1) > a.x1;
+    full[k] = all;
+  }
   const auto check = [&](size_t u, EdgeId e, const Area& area,
                          std::vector<std::pair<NodeId, NodeId>>& out, size_t& checked) {
     const NodeId v = old.targets_[e];
@@ -884,9 +924,13 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     bool legal = !through_freed;
     const int64_t adx = pv.x > pu.x ? pv.x - pu.x : pu.x - pv.x;
     const int64_t ady = pv.y > pu.y ? pv.y - pu.y : pu.y - pv.y;
-    for (const Area& a : areas) {
-      if (!legal) break;
+    for (size_t k = 0; k < areas.size() && legal; ++k) {
+      const Area& a = areas[k];
       if (!a.touches(pu, pv)) continue;
+      if (full[k] && a.crosses_inside(pu, pv)) {  // through a blocked cell
+        legal = false;
+        break;
+      }
       legal = adx >= ady ? still_legal_shallow(g.los_.cells_, g.los_.vertices_, pu, pv, a.x0, a.y0,
                                                a.x1, a.y1)
                          : still_legal_shallow(g.los_.cells_t_, g.los_.vertices_t_, {pu.y, pu.x},
