@@ -204,11 +204,11 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 // Slots to copy (a scattered one counting 4) from which the edge arrays of the graph an update
 // is made in are brought up to date on a second thread: below, starting one costs more than
 // the copy.
-constexpr size_t kParallelSync = size_t{1} << 17;
+constexpr size_t kParallelSync = size_t{1} << 18;
 // Entries of the changed lists from which the work on them is split over two threads.
-constexpr size_t kParallelLists = size_t{1} << 15;
+constexpr size_t kParallelLists = size_t{1} << 16;
 // Cones to search for old edges through the areas from which they are split over two threads.
-constexpr size_t kParallelCones = 1024;
+constexpr size_t kParallelCones = 2048;
 
 // part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
 // a second thread, waited for (also when the first part throws; the second's exception is then
@@ -718,8 +718,16 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // writing of the lists (which reads old and writes none of g's edge arrays).
   const SyncPlan plan = plan_sync(g, old);
   std::future<void> syncing;  // declared after g: waited for before g is destroyed
-  const bool threaded = threads >= 2 || (threads == 0 && std::thread::hardware_concurrency() >= 2);
-  if (threaded && plan.work >= kParallelSync)
+  // Whether work of `size` (at least `least`) goes to two threads: asked only for large work,
+  // as the hardware's thread count is read from the system.
+  int hardware = -1;
+  const auto threaded = [&](size_t size, size_t least) {
+    if (size < least || threads == 1) return false;
+    if (threads >= 2) return true;
+    if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
+    return hardware >= 2;
+  };
+  if (threaded(plan.work, kParallelSync))
     syncing = std::async(std::launch::async, [&] { run_sync(g, old, plan); });
   else
     run_sync(g, old, plan);
@@ -960,7 +968,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   size_t checked[2] = {0, 0};
   s.removed_parts[1].clear();
   run_in_parts(
-      threaded && cones.size() >= kParallelCones, cones.size() / 2, cones.size(),
+      threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(),
       [&](int t, size_t i0, size_t i1) {
         std::vector<std::pair<NodeId, NodeId>>& out = s.removed_parts[t];
         out.clear();
@@ -1364,7 +1372,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
   // an edge between two changed lists is written from its end with the lower id).
   size_t split = changed_nodes.size();
-  const bool two = threaded && flat.size() >= kParallelLists;
+  const bool two = threaded(flat.size(), kParallelLists);
   if (two) {
     size_t entries = 0;
     for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {
