@@ -209,6 +209,8 @@ constexpr size_t kParallelSync = size_t{1} << 18;
 constexpr size_t kParallelLists = size_t{1} << 16;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
+// Corners to scan toward an area with freed cells from which they are split over two threads.
+constexpr size_t kParallelScans = 256;
 
 // part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
 // a second thread, waited for (also when the first part throws; the second's exception is then
@@ -392,11 +394,17 @@ struct UpdateScratch {
       extra_begin;
   std::vector<NodeId> removed_to, added_to;
   std::vector<std::pair<uint32_t, uint32_t>> lists;
-  std::vector<Into> into_unchanged[2];  // per thread
-  std::vector<EdgeId> singles[2];       // per thread
   std::vector<NodeId> changed_nodes;
-  std::vector<std::pair<NodeId, uint32_t>> cones;           // (old node, area)
-  std::vector<std::pair<NodeId, NodeId>> removed_parts[2];  // per thread
+  std::vector<std::pair<NodeId, uint32_t>> cones;  // (old node, area)
+  // What each of two threads writes, on cache lines of its own (a vector's end, moved at
+  // every push, shared with the other thread's would be fetched back and forth).
+  struct alignas(128) Part {
+    std::vector<Into> into_unchanged;
+    std::vector<EdgeId> singles;
+    std::vector<std::pair<NodeId, NodeId>> removed, added;
+    VisibilityScanner::ScanBuffer buf;
+  };
+  Part parts[2];
   std::vector<std::pair<EdgeId, EdgeId>> range;
   PieceScan piece_scan;
   VisibilityScanner::ScanBuffer buf;
@@ -464,10 +472,12 @@ void GraphUpdater::patch_geometry(TangentGraph& g, const TangentGraph& old, cons
   g.grid_ = grid;
   if (!synced.empty()) {  // g's planes differ from old's at the deltas' cells only: set as old's
     std::vector<std::pair<Cell, bool>> back;
-    for (const UpdateDelta* d : synced)
-      if (d)
-        for (const Cell c : d->cells) back.push_back({c, !old.grid_.blocked(c)});
-    set_bits(g, old.grid_, back);
+    for (const UpdateDelta* d : synced) {  // each on its own: its cells lie together
+      if (!d) continue;
+      back.clear();
+      for (const Cell c : d->cells) back.push_back({c, !old.grid_.blocked(c)});
+      set_bits(g, old.grid_, back);
+    }
   } else {
     g.los_ = old.los_;
     g.scanner_ = old.scanner_;
@@ -966,11 +976,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     }
   }
   size_t checked[2] = {0, 0};
-  s.removed_parts[1].clear();
+  s.parts[1].removed.clear();
   run_in_parts(
       threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(),
       [&](int t, size_t i0, size_t i1) {
-        std::vector<std::pair<NodeId, NodeId>>& out = s.removed_parts[t];
+        std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].removed;
         out.clear();
         for (size_t i = i0; i < i1; ++i) {
           const size_t u = cones[i].first;
@@ -1028,8 +1038,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         }
       });
   stats.checked_edges += checked[0] + checked[1];
-  for (const auto& part : s.removed_parts)
-    for (const auto& [a, b] : part) {
+  for (const auto& part : s.parts)
+    for (const auto& [a, b] : part.removed) {
       removed.push_back({a, b});
       touched[a] = 1;
     }
@@ -1130,54 +1140,71 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     side(0, a.y0, -1, a.x0, a.x1, true);
     side(2, a.x0, -1, a.y0, a.y1, false);     // left, transposed: x is the map's y
     side(3, a.x1 + 1, 1, a.y0, a.y1, false);  // right
-    for (const Candidate& cand : candidates) {
-      const NodeId u = cand.u;
-      const Node& nu = g.nodes_[u];
-      const Point pu = nu.point();
-      const auto visit = [&](int vx, int vy) {
-        const int64_t w = g.node_at(vx, vy);
-        if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
-        const Point pw = vertex_point(vx, vy), d = pw - pu;
-        if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
-            !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
-          return;
-        added.push_back({u, NodeId(w)});
-        added.push_back({NodeId(w), u});
-        touched[u] = touched[size_t(w)] = 1;
-      };
-      // The box around the parts of the sides (doubled coordinates): the directions from u to
-      // it hold every edge through the area that u may have.
-      int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
-      int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
-      for (int k = 0; k < 4; ++k) {
-        if (cand.lo[k] > cand.hi[k]) continue;
-        const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
-        const int64_t x1 = k < 2 ? cand.hi[k] : x0;
-        const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
-        const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
-        bx0 = std::min(bx0, x0);
-        bx1 = std::max(bx1, x1);
-        by0 = std::min(by0, y0);
-        by1 = std::max(by1, y1);
+    // The scans, on two threads when there are many (each with its own output).
+    size_t scans[2] = {0, 0};
+    s.parts[1].added.clear();
+    run_in_parts(threaded(candidates.size(), kParallelScans), candidates.size() / 2,
+                 candidates.size(), [&](int t, size_t c0, size_t c1) {
+                   std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].added;
+                   out.clear();
+                   VisibilityScanner::ScanBuffer& sbuf = s.parts[t].buf;
+                   for (size_t c = c0; c < c1; ++c) {
+                     const Candidate& cand = candidates[c];
+                     const NodeId u = cand.u;
+                     const Node& nu = g.nodes_[u];
+                     const Point pu = nu.point();
+                     const auto visit = [&](int vx, int vy) {
+                       const int64_t w = g.node_at(vx, vy);
+                       if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
+                       const Point pw = vertex_point(vx, vy), d = pw - pu;
+                       if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
+                           !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
+                         return;
+                       out.push_back({u, NodeId(w)});
+                       out.push_back({NodeId(w), u});
+                     };
+                     // The box around the parts of the sides (doubled coordinates): the directions
+                     // from u to it hold every edge through the area that u may have.
+                     int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
+                     int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
+                     for (int k = 0; k < 4; ++k) {
+                       if (cand.lo[k] > cand.hi[k]) continue;
+                       const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
+                       const int64_t x1 = k < 2 ? cand.hi[k] : x0;
+                       const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
+                       const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
+                       bx0 = std::min(bx0, x0);
+                       bx1 = std::max(bx1, x1);
+                       by0 = std::min(by0, y0);
+                       by1 = std::max(by1, y1);
+                     }
+                     ++scans[t];
+                     // Downward only: the side quadrant (-t, +1) (the other downward one is not
+                     // tangent at u), and the ray to the right.
+                     const int sx = -nu.quadrant.type();
+                     // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
+                     const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
+                     const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
+                     if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
+                       // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx
+                       // and the largest dy, largest at the largest dx and the least dy (infinite
+                       // at dy = 0).
+                       const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
+                       const VisibilityScanner::Slope hi =
+                           by0 - y0 <= 0 ? VisibilityScanner::Slope{1, 0}
+                                         : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
+                       scanner.scan_cone(pu, sx, 1, lo, hi, sbuf, visit);
+                     }
+                     if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x)
+                       scanner.scan_horizontal(pu, 1, visit);
+                   }
+                 });
+    stats.cone_scans += scans[0] + scans[1];
+    for (const auto& part : s.parts)
+      for (const auto& [u, w] : part.added) {
+        added.push_back({u, w});
+        touched[u] = 1;
       }
-      ++stats.cone_scans;
-      // Downward only: the side quadrant (-t, +1) (the other downward one is not tangent at u),
-      // and the ray to the right.
-      const int sx = -nu.quadrant.type();
-      // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
-      const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
-      const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
-      if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
-        // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx and the
-        // largest dy, largest at the largest dx and the least dy (infinite at dy = 0).
-        const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
-        const VisibilityScanner::Slope hi = by0 - y0 <= 0
-                                                ? VisibilityScanner::Slope{1, 0}
-                                                : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
-        scanner.scan_cone(pu, sx, 1, lo, hi, buf, visit);
-      }
-      if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
-    }
     for (const Candidate& cand : candidates) candidate_of[cand.u] = kNone;
   }
 
@@ -1426,10 +1453,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // slot: v's old and new lists are both in angular order, so one walk along the old list finds
   // each such edge's old counterpart; its reverse is read from there. Those reverses lie all
   // over the arrays, so they are all found first and their slots fetched ahead.
-  s.singles[1].clear();  // left empty when everything runs on this thread
+  s.parts[1].singles.clear();  // left empty when everything runs on this thread
   in_parts([&](int t, size_t i0, size_t i1) {
-    std::vector<UpdateScratch::Into>& into_unchanged = s.into_unchanged[t];
-    std::vector<EdgeId>& singles = s.singles[t];
+    std::vector<UpdateScratch::Into>& into_unchanged = s.parts[t].into_unchanged;
+    std::vector<EdgeId>& singles = s.parts[t].singles;
     into_unchanged.clear();
     singles.clear();
     for (size_t c = i0; c < i1; ++c) {
@@ -1506,8 +1533,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       singles.push_back(lo);
     }
   });
-  for (const std::vector<EdgeId>& part : s.singles)
-    written_single.insert(written_single.end(), part.begin(), part.end());
+  for (const auto& part : s.parts)
+    written_single.insert(written_single.end(), part.singles.begin(), part.singles.end());
   // ---- what the graph now is ----
   size_t live = 0;
   for (NodeId u = 0; u < n; ++u) live += g.ends_[u] - g.offsets_[u];
