@@ -216,7 +216,8 @@ void add_graph_options(CLI::App& cmd, GraphArgs& args) {
                  "Graph cache file: loaded when valid for this map, else rebuilt and rewritten")
       ->type_name("FILE");
   // Bounded: each thread gets its own scan buffers, allocated before the build starts.
-  cmd.add_option("--threads", args.threads, "Threads for building the graph (0: all cores)")
+  cmd.add_option("--threads", args.threads,
+                 "Threads for building the graph, and for updating it in replay (0: all cores)")
       ->type_name("N")
       ->check(CLI::Range(0u, 1024u))
       ->default_str("0");
@@ -989,8 +990,8 @@ int run_replay(const ReplayCommand& c) {
       const std::span<const Cell> none;
       UpdateStats stats;
       const auto t0 = Clock::now();
-      TangentGraph next =
-          update_graph(graph, block ? s.cells : none, block ? none : s.cells, &stats, &spare);
+      TangentGraph next = update_graph(graph, block ? s.cells : none, block ? none : s.cells,
+                                       &stats, &spare, c.graph.threads);
       const double update_ms = ms_since(t0);
       spare = std::move(graph);  // nothing runs on it any more: the next update's memory
       graph = std::move(next);

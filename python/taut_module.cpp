@@ -809,11 +809,15 @@ std::vector<Cell> cells_arg(const CellsArg& arg, const char* what, const Grid& g
 
 // A new graph for `map` from `g` (the GIL released while updating).
 PyGraph updated_graph(const PyGraph& g, const std::vector<Cell>& blocked,
-                      const std::vector<Cell>& freed, std::shared_ptr<PyMap> map) {
+                      const std::vector<Cell>& freed, std::shared_ptr<PyMap> map, int threads) {
+  if (threads < 0)
+    throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
   TangentGraph out;
   {
     py::gil_scoped_release release;
-    out = map ? update_graph(*g.graph, map->grid) : update_graph(*g.graph, blocked, freed);
+    const unsigned t = unsigned(threads);
+    out = map ? update_graph(*g.graph, map->grid, nullptr, nullptr, t)
+              : update_graph(*g.graph, blocked, freed, nullptr, nullptr, t);
   }
   if (!map) {
     map = std::make_shared<PyMap>(*g.map);
@@ -1215,31 +1219,34 @@ PYBIND11_MODULE(_taut, m) {
   graph_class
       .def(
           "update",
-          [](const PyGraph& g, const CellsArg& blocked, const CellsArg& freed) {
+          [](const PyGraph& g, const CellsArg& blocked, const CellsArg& freed, int threads) {
             const std::vector<Cell> b = cells_arg(blocked, "blocked", g.map->grid);
             const std::vector<Cell> f = cells_arg(freed, "freed", g.map->grid);
             try {
-              return updated_graph(g, b, f, nullptr);
+              return updated_graph(g, b, f, nullptr, threads);
             } catch (const std::invalid_argument& e) {
               throw py::value_error(std::string("update: ") + e.what());
             }
           },
           py::kw_only(), py::arg("blocked") = py::tuple(), py::arg("freed") = py::tuple(),
+          py::arg("threads") = 0,
           "The graph of this map with the cells in blocked blocked and those in freed free\n"
           "(each a sequence of (x, y) cells or an N x 2 integer array); .map of the result\n"
           "is the changed map. Recomputes only what the change can affect, and equals a fresh\n"
           "build_graph of the changed map; this graph stays as it was (queries on it may run\n"
-          "meanwhile: the GIL is released). ValueError for a cell outside the map or in both.")
+          "meanwhile: the GIL is released). threads: 1 keeps the update on this thread, 0 (all\n"
+          "cores) lets a large one use a second. ValueError for a cell outside the map or in\n"
+          "both, or threads < 0.")
       .def(
           "update_from",
-          [](const PyGraph& g, std::shared_ptr<PyMap> map) {
+          [](const PyGraph& g, std::shared_ptr<PyMap> map, int threads) {
             if (map->grid.width() != g.map->grid.width() ||
                 map->grid.height() != g.map->grid.height())
               throw py::value_error("update_from: the map is " + size_text(map->grid) +
                                     ", this graph's map " + size_text(g.map->grid));
-            return updated_graph(g, {}, {}, std::move(map));
+            return updated_graph(g, {}, {}, std::move(map), threads);
           },
-          py::arg("map"),
+          py::arg("map"), py::kw_only(), py::arg("threads") = 0,
           "The graph of another map of the same size, updated from this one by the cells in\n"
           "which the maps differ (as update); its .map is that map. ValueError for another size.");
 

@@ -54,6 +54,18 @@ def test_update_equals_a_fresh_build_and_leaves_the_graph(berlin, tmp_path):
     assert graph_bytes(g3, tmp_path, "g3.tgraph") == before
 
 
+def test_threads_give_the_same_graph(berlin, tmp_path):
+    m, g = berlin
+    cells = block_cells(m, 100, 60, 40)
+    one = graph_bytes(g.update(blocked=cells, threads=1), tmp_path, "one.tgraph")
+    assert graph_bytes(g.update(blocked=cells, threads=2), tmp_path, "two.tgraph") == one
+    assert graph_bytes(g.update(blocked=cells), tmp_path, "all.tgraph") == one
+    changed = g.update(blocked=cells, threads=1).map
+    assert graph_bytes(g.update_from(changed, threads=2), tmp_path, "from.tgraph") == one
+    with pytest.raises(ValueError, match="threads"):
+        g.update(blocked=cells, threads=-1)
+
+
 def test_numpy_arrays_and_update_from(berlin, tmp_path):
     m, g = berlin
     blocked = np.array(block_cells(m, 30, 200, 5), dtype=np.int32)
