@@ -12,6 +12,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -212,16 +213,28 @@ constexpr size_t kParallelCones = 2048;
 // Corners to scan toward an area with freed cells from which they are split over two threads.
 constexpr size_t kParallelScans = 256;
 
+// f() on a new thread (the future waits for it when destroyed), or nothing (an invalid future)
+// when the system has no thread to give.
+template <class F>
+std::future<void> on_a_thread(F&& f) {
+  try {
+    return std::async(std::launch::async, std::forward<F>(f));
+  } catch (const std::system_error&) {
+    return {};
+  }
+}
+
 // part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
 // a second thread, waited for (also when the first part throws; the second's exception is then
 // dropped, else rethrown).
 template <class Part>
 void run_in_parts(bool two, size_t split, size_t end, Part&& part) {
-  if (!two) {
+  std::future<void> other;
+  if (two) other = on_a_thread([&] { part(1, split, end); });
+  if (!other.valid()) {
     part(0, size_t{0}, end);
     return;
   }
-  std::future<void> other = std::async(std::launch::async, [&] { part(1, split, end); });
   part(0, size_t{0}, split);
   other.get();
 }
@@ -737,10 +750,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
     return hardware >= 2;
   };
-  if (threaded(plan.work, kParallelSync))
-    syncing = std::async(std::launch::async, [&] { run_sync(g, old, plan); });
-  else
-    run_sync(g, old, plan);
+  if (threaded(plan.work, kParallelSync)) syncing = on_a_thread([&] { run_sync(g, old, plan); });
+  if (!syncing.valid()) run_sync(g, old, plan);
   patch_geometry(g, old, grid, changes, plan.used);
   g.version_ = std::make_shared<const char>();
   g.nodes_ = old.nodes_;
@@ -912,9 +923,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // scans below find them again if they are still edges), else kept when still legal
   // (blocking cells adds no legal segment and leaves the ends' quadrants). They are found from
   // their ends that are not below the area (one end of each is not), each in the cone from u
-  // toward the area: a contiguous (circular) part of u's list.
-  // The areas whose cells are all blocked now (a block): a segment through the inside of one is
-  // illegal, only one along its sides or through a corner needs the walk.
+  // toward the area: a contiguous (circular) part of u's list. In an area whose cells are all
+  // blocked now (a block), a segment through the inside is illegal; only one along its sides or
+  // through a corner needs the walk.
   std::vector<uint8_t> full(areas.size(), 0);
   for (size_t k = 0; k < areas.size(); ++k) {
     const Area& a = areas[k];
@@ -1010,30 +1021,28 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
             }
             return lo;
           };
-          {
-            // u lies outside the closed rectangle, so its directions span less than 180 degrees:
-            // from the corner with every other one counter-clockwise of it to the opposite extreme.
-            const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
-                                Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
-            Point lo = c[0], hi = c[0];
-            for (const Point& d : c) {
-              if (cross(lo, d) < 0) lo = d;
-              if (cross(hi, d) > 0) hi = d;
-            }
-            // Most cones hold no edge: the first edge at or after lo already lies past hi.
-            const auto past_hi = [&](EdgeId e) {
-              return order(hi, old.nodes_[old.targets_[e]].point() - pu);
-            };
-            const EdgeId from = first_not_before(lo);
-            if (order(hi, lo)) {  // the cone wraps past the list's start
-              for (EdgeId e = from; e < b1; ++e) check(u, e, a, out, checked[t]);
-              if (b0 < b1 && !past_hi(b0))
-                for (EdgeId e = b0, to = first_after(hi); e < to; ++e)
-                  check(u, e, a, out, checked[t]);
-            } else if (from < b1 && !past_hi(from)) {
-              for (EdgeId e = from, to = first_after(hi); e < to; ++e)
+          // u lies outside the closed rectangle, so its directions span less than 180 degrees:
+          // from the corner with every other one counter-clockwise of it to the opposite extreme.
+          const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
+                              Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
+          Point lo = c[0], hi = c[0];
+          for (const Point& d : c) {
+            if (cross(lo, d) < 0) lo = d;
+            if (cross(hi, d) > 0) hi = d;
+          }
+          // Most cones hold no edge: the first edge at or after lo already lies past hi.
+          const auto past_hi = [&](EdgeId e) {
+            return order(hi, old.nodes_[old.targets_[e]].point() - pu);
+          };
+          const EdgeId from = first_not_before(lo);
+          if (order(hi, lo)) {  // the cone wraps past the list's start
+            for (EdgeId e = from; e < b1; ++e) check(u, e, a, out, checked[t]);
+            if (b0 < b1 && !past_hi(b0))
+              for (EdgeId e = b0, to = first_after(hi); e < to; ++e)
                 check(u, e, a, out, checked[t]);
-            }
+          } else if (from < b1 && !past_hi(from)) {
+            for (EdgeId e = from, to = first_after(hi); e < to; ++e)
+              check(u, e, a, out, checked[t]);
           }
         }
       });
