@@ -4,7 +4,9 @@
 // places; "free" undoes each block on the graph that has it. "reuse" makes each result in the
 // memory of the one before (update_graph's spare, as a replanning loop would), "fresh" in new
 // memory (as the allocator gives it; glibc mostly returns the pages just freed). Each starts with
-// one untimed round over the places. Quote medians:
+// one untimed round over the places. "threads:1" keeps the update on the calling thread; the
+// others let a large update use a second one (update_graph's threads = 0), so the times are
+// wall-clock times. Quote medians:
 //   bench_update --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -56,7 +58,8 @@ Fixture& fixture(const std::string& name) {
   return *f;
 }
 
-void BM_Update(benchmark::State& state, std::string name, int side, bool undo, bool reuse) {
+void BM_Update(benchmark::State& state, std::string name, int side, bool undo, bool reuse,
+               unsigned threads) {
   Fixture& f = fixture(name);
   const auto& places = f.blocks[side];
   auto& blocked = f.blocked[side];
@@ -69,15 +72,15 @@ void BM_Update(benchmark::State& state, std::string name, int side, bool undo, b
   // tens of ms on a small VM) are not an update's cost in a running loop.
   for (size_t p = 0; p < places.size(); ++p) {
     taut::TangentGraph* s = reuse ? &spare : nullptr;
-    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], nullptr, s)
-                                : taut::update_graph(f.graph, places[p], {}, nullptr, s);
+    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], nullptr, s, threads)
+                                : taut::update_graph(f.graph, places[p], {}, nullptr, s, threads);
     if (reuse) spare = std::move(g);
   }
   for (auto _ : state) {
     const size_t p = i++ % places.size();
     taut::TangentGraph* s = reuse ? &spare : nullptr;
-    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], &stats, s)
-                                : taut::update_graph(f.graph, places[p], {}, &stats, s);
+    taut::TangentGraph g = undo ? taut::update_graph(blocked[p], {}, places[p], &stats, s, threads)
+                                : taut::update_graph(f.graph, places[p], {}, &stats, s, threads);
     benchmark::DoNotOptimize(g.edge_count());
     if (reuse) spare = std::move(g);
     total.rescanned_nodes += stats.rescanned_nodes;
@@ -109,13 +112,18 @@ int register_all() {
           ->Unit(benchmark::kMillisecond);
     for (const int side : {1, 8, 16, 64})
       for (const bool undo : {false, true})
-        for (const bool reuse : {true, false})
+        for (const int variant : {0, 1, 2}) {  // reuse, reuse on one thread, fresh
+          const bool reuse = variant < 2;
+          const unsigned threads = variant == 1 ? 1 : 0;
           benchmark::RegisterBenchmark(
               (std::string("update/") + m + "/" + std::to_string(side) + "x" +
-               std::to_string(side) + (undo ? "/free" : "/block") + (reuse ? "/reuse" : "/fresh"))
+               std::to_string(side) + (undo ? "/free" : "/block") + (reuse ? "/reuse" : "/fresh") +
+               (threads == 1 ? "/threads:1" : ""))
                   .c_str(),
-              BM_Update, m, side, undo, reuse)
-              ->Unit(benchmark::kMillisecond);
+              BM_Update, m, side, undo, reuse, threads)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+        }
   }
   return 0;
 }
