@@ -207,7 +207,7 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 // the copy.
 constexpr size_t kParallelSync = size_t{1} << 18;
 // Entries of the changed lists from which the work on them is split over two threads.
-constexpr size_t kParallelLists = size_t{1} << 16;
+constexpr size_t kParallelLists = size_t{1} << 15;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
 // Corners to scan toward an area with freed cells from which they are split over two threads.
