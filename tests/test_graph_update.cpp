@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 
 #include "reference.hpp"
@@ -318,6 +319,38 @@ TEST_P(SpareFromTheSameOrigin, EqualsAFreshBuild) {
     }
 }
 INSTANTIATE_TEST_SUITE_P(GraphUpdate, SpareFromTheSameOrigin, ::testing::Values(1u, 2u));
+
+TEST(GraphUpdate, LargeChangesOnTwoThreadsEqualAFreshBuild) {
+  // Changes large enough for every part that may run on a second thread (the spare's copy, the
+  // cone search, the scans toward a freed area, the changed lists): blocked and freed again.
+  const TangentGraph base = TangentGraph::build(load("London_2_512"));
+  const Grid& grid = base.grid();
+  std::vector<std::pair<std::string, std::vector<Cell>>> cases;
+  for (const auto& [x0, y0, side] : {std::array{200, 180, 64}, std::array{150, 150, 180}}) {
+    std::vector<Cell> cells;
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = x0; x < x0 + side; ++x)
+        if (!grid.blocked(x, y)) cells.push_back({x, y});
+    cases.push_back({std::to_string(side) + " x " + std::to_string(side), std::move(cells)});
+  }
+  std::vector<Cell> scattered;  // free cells all over the map: many areas, many cones
+  for (int y = 20; y < 512; y += 64)
+    for (int x = 20; x < 512; x += 64)
+      for (int d = 0; d < 16; ++d)
+        if (!grid.blocked(x + d, y + d)) {
+          scattered.push_back({x + d, y + d});
+          break;
+        }
+  cases.push_back({"scattered cells", std::move(scattered)});
+  for (const auto& [what, cells] : cases) {
+    const TangentGraph blocked = update_graph(base, cells, {}, nullptr, nullptr, 2);
+    expect_equal(blocked, blocked.grid(), what + " blocked");
+    TangentGraph spare = update_graph(base, {}, {}, nullptr, nullptr, 2);
+    const TangentGraph back = update_graph(blocked, {}, cells, nullptr, &spare, 2);
+    EXPECT_TRUE(graph_difference(back, base).empty()) << what << " freed again";
+    if (HasFatalFailure()) return;
+  }
+}
 
 TEST(GraphUpdate, CompactedIsTheFreshBuildAndTheFileIsTheSame) {
   // Long sequences leave unused slots and renumbered nodes; compacted() (the graph file's
