@@ -206,8 +206,13 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 // is made in are brought up to date on a second thread: below, starting one costs more than
 // the copy.
 constexpr size_t kParallelSync = size_t{1} << 18;
-// Entries of the changed lists from which the work on them is split over two threads.
+// Entries of the changed lists from which the work on them is split over two threads, on graphs
+// of at least kParallelListsSlots edge slots: that work mostly waits for memory (the slots of
+// the edges into the lists lie all over the arrays), which a second thread overlaps when the
+// arrays are much larger than the caches (on London_2_1024, 1.3 M slots, it takes 5 to 10% off;
+// on London_2_512, 0.38 M, it cost as much).
 constexpr size_t kParallelLists = size_t{1} << 15;
+constexpr size_t kParallelListsSlots = size_t{1} << 20;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
 // Corners to scan toward an area with freed cells from which they are split over two threads.
@@ -1408,7 +1413,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
   // an edge between two changed lists is written from its end with the lower id).
   size_t split = changed_nodes.size();
-  const bool two = threaded(flat.size(), kParallelLists);
+  const bool two =
+      old.targets_.size() >= kParallelListsSlots && threaded(flat.size(), kParallelLists);
   if (two) {
     size_t entries = 0;
     for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {
