@@ -993,64 +993,61 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   }
   size_t checked[2] = {0, 0};
   s.parts[1].removed.clear();
-  run_in_parts(
-      threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(),
-      [&](int t, size_t i0, size_t i1) {
-        std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].removed;
-        out.clear();
-        for (size_t i = i0; i < i1; ++i) {
-          const size_t u = cones[i].first;
-          const Area& a = areas[cones[i].second];
-          const Point pu = old.nodes_[u].point();
-          const AngleLess order{-old.nodes_[u].quadrant.dir()};
-          const EdgeId b0 = old.offsets_[u], b1 = old.ends_[u];
-          const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
-            EdgeId lo = b0, hi = b1;
-            while (lo < hi) {
-              const EdgeId m = lo + (hi - lo) / 2;
-              if (order(old.nodes_[old.targets_[m]].point() - pu, d))
-                lo = m + 1;
-              else
-                hi = m;
-            }
-            return lo;
-          };
-          const auto first_after = [&](Point d) {  // first edge whose angle is above d's
-            EdgeId lo = b0, hi = b1;
-            while (lo < hi) {
-              const EdgeId m = lo + (hi - lo) / 2;
-              if (!order(d, old.nodes_[old.targets_[m]].point() - pu))
-                lo = m + 1;
-              else
-                hi = m;
-            }
-            return lo;
-          };
-          // u lies outside the closed rectangle, so its directions span less than 180 degrees:
-          // from the corner with every other one counter-clockwise of it to the opposite extreme.
-          const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
-                              Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
-          Point lo = c[0], hi = c[0];
-          for (const Point& d : c) {
-            if (cross(lo, d) < 0) lo = d;
-            if (cross(hi, d) > 0) hi = d;
-          }
-          // Most cones hold no edge: the first edge at or after lo already lies past hi.
-          const auto past_hi = [&](EdgeId e) {
-            return order(hi, old.nodes_[old.targets_[e]].point() - pu);
-          };
-          const EdgeId from = first_not_before(lo);
-          if (order(hi, lo)) {  // the cone wraps past the list's start
-            for (EdgeId e = from; e < b1; ++e) check(u, e, a, out, checked[t]);
-            if (b0 < b1 && !past_hi(b0))
-              for (EdgeId e = b0, to = first_after(hi); e < to; ++e)
-                check(u, e, a, out, checked[t]);
-          } else if (from < b1 && !past_hi(from)) {
-            for (EdgeId e = from, to = first_after(hi); e < to; ++e)
-              check(u, e, a, out, checked[t]);
-          }
+  const auto search_part = [&](int t, size_t i0, size_t i1) {
+    std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].removed;
+    out.clear();
+    for (size_t i = i0; i < i1; ++i) {
+      const size_t u = cones[i].first;
+      const Area& a = areas[cones[i].second];
+      const Point pu = old.nodes_[u].point();
+      const AngleLess order{-old.nodes_[u].quadrant.dir()};
+      const EdgeId b0 = old.offsets_[u], b1 = old.ends_[u];
+      const auto first_not_before = [&](Point d) {  // first edge whose angle is not below d's
+        EdgeId lo = b0, hi = b1;
+        while (lo < hi) {
+          const EdgeId m = lo + (hi - lo) / 2;
+          if (order(old.nodes_[old.targets_[m]].point() - pu, d))
+            lo = m + 1;
+          else
+            hi = m;
         }
-      });
+        return lo;
+      };
+      const auto first_after = [&](Point d) {  // first edge whose angle is above d's
+        EdgeId lo = b0, hi = b1;
+        while (lo < hi) {
+          const EdgeId m = lo + (hi - lo) / 2;
+          if (!order(d, old.nodes_[old.targets_[m]].point() - pu))
+            lo = m + 1;
+          else
+            hi = m;
+        }
+        return lo;
+      };
+      // u lies outside the closed rectangle, so its directions span less than 180 degrees:
+      // from the corner with every other one counter-clockwise of it to the opposite extreme.
+      const Point c[4] = {Point{a.X0(), a.Y0()} - pu, Point{a.X1(), a.Y0()} - pu,
+                          Point{a.X0(), a.Y1()} - pu, Point{a.X1(), a.Y1()} - pu};
+      Point lo = c[0], hi = c[0];
+      for (const Point& d : c) {
+        if (cross(lo, d) < 0) lo = d;
+        if (cross(hi, d) > 0) hi = d;
+      }
+      // Most cones hold no edge: the first edge at or after lo already lies past hi.
+      const auto past_hi = [&](EdgeId e) {
+        return order(hi, old.nodes_[old.targets_[e]].point() - pu);
+      };
+      const EdgeId from = first_not_before(lo);
+      if (order(hi, lo)) {  // the cone wraps past the list's start
+        for (EdgeId e = from; e < b1; ++e) check(u, e, a, out, checked[t]);
+        if (b0 < b1 && !past_hi(b0))
+          for (EdgeId e = b0, to = first_after(hi); e < to; ++e) check(u, e, a, out, checked[t]);
+      } else if (from < b1 && !past_hi(from)) {
+        for (EdgeId e = from, to = first_after(hi); e < to; ++e) check(u, e, a, out, checked[t]);
+      }
+    }
+  };
+  run_in_parts(threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(), search_part);
   stats.checked_edges += checked[0] + checked[1];
   for (const auto& part : s.parts)
     for (const auto& [a, b] : part.removed) {
@@ -1157,62 +1154,62 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     // The scans, on two threads when there are many (each with its own output).
     size_t scans[2] = {0, 0};
     s.parts[1].added.clear();
+    const auto scan_part = [&](int t, size_t c0, size_t c1) {
+      std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].added;
+      out.clear();
+      VisibilityScanner::ScanBuffer& sbuf = s.parts[t].buf;
+      for (size_t c = c0; c < c1; ++c) {
+        const Candidate& cand = candidates[c];
+        const NodeId u = cand.u;
+        const Node& nu = g.nodes_[u];
+        const Point pu = nu.point();
+        const auto visit = [&](int vx, int vy) {
+          const int64_t w = g.node_at(vx, vy);
+          if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
+          const Point pw = vertex_point(vx, vy), d = pw - pu;
+          if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
+              !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
+            return;
+          out.push_back({u, NodeId(w)});
+          out.push_back({NodeId(w), u});
+        };
+        // The box around the parts of the sides (doubled coordinates): the directions
+        // from u to it hold every edge through the area that u may have.
+        int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
+        int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
+        for (int k = 0; k < 4; ++k) {
+          if (cand.lo[k] > cand.hi[k]) continue;
+          const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
+          const int64_t x1 = k < 2 ? cand.hi[k] : x0;
+          const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
+          const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
+          bx0 = std::min(bx0, x0);
+          bx1 = std::max(bx1, x1);
+          by0 = std::min(by0, y0);
+          by1 = std::max(by1, y1);
+        }
+        ++scans[t];
+        // Downward only: the side quadrant (-t, +1) (the other downward one is not
+        // tangent at u), and the ray to the right.
+        const int sx = -nu.quadrant.type();
+        // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
+        const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
+        const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
+        if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
+          // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx
+          // and the largest dy, largest at the largest dx and the least dy (infinite
+          // at dy = 0).
+          const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
+          const VisibilityScanner::Slope hi = by0 - y0 <= 0
+                                                  ? VisibilityScanner::Slope{1, 0}
+                                                  : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
+          scanner.scan_cone(pu, sx, 1, lo, hi, sbuf, visit);
+        }
+        if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
+      }
+    };
     run_in_parts(threaded(candidates.size(), kParallelScans), candidates.size() / 2,
-                 candidates.size(), [&](int t, size_t c0, size_t c1) {
-                   std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].added;
-                   out.clear();
-                   VisibilityScanner::ScanBuffer& sbuf = s.parts[t].buf;
-                   for (size_t c = c0; c < c1; ++c) {
-                     const Candidate& cand = candidates[c];
-                     const NodeId u = cand.u;
-                     const Node& nu = g.nodes_[u];
-                     const Point pu = nu.point();
-                     const auto visit = [&](int vx, int vy) {
-                       const int64_t w = g.node_at(vx, vy);
-                       if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
-                       const Point pw = vertex_point(vx, vy), d = pw - pu;
-                       if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
-                           !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
-                         return;
-                       out.push_back({u, NodeId(w)});
-                       out.push_back({NodeId(w), u});
-                     };
-                     // The box around the parts of the sides (doubled coordinates): the directions
-                     // from u to it hold every edge through the area that u may have.
-                     int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
-                     int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
-                     for (int k = 0; k < 4; ++k) {
-                       if (cand.lo[k] > cand.hi[k]) continue;
-                       const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
-                       const int64_t x1 = k < 2 ? cand.hi[k] : x0;
-                       const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
-                       const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
-                       bx0 = std::min(bx0, x0);
-                       bx1 = std::max(bx1, x1);
-                       by0 = std::min(by0, y0);
-                       by1 = std::max(by1, y1);
-                     }
-                     ++scans[t];
-                     // Downward only: the side quadrant (-t, +1) (the other downward one is not
-                     // tangent at u), and the ray to the right.
-                     const int sx = -nu.quadrant.type();
-                     // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
-                     const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
-                     const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
-                     if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
-                       // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx
-                       // and the largest dy, largest at the largest dx and the least dy (infinite
-                       // at dy = 0).
-                       const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
-                       const VisibilityScanner::Slope hi =
-                           by0 - y0 <= 0 ? VisibilityScanner::Slope{1, 0}
-                                         : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
-                       scanner.scan_cone(pu, sx, 1, lo, hi, sbuf, visit);
-                     }
-                     if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x)
-                       scanner.scan_horizontal(pu, 1, visit);
-                   }
-                 });
+                 candidates.size(), scan_part);
     stats.cone_scans += scans[0] + scans[1];
     for (const auto& part : s.parts)
       for (const auto& [u, w] : part.added) {
