@@ -1336,23 +1336,42 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, at
   // the end of the arrays), the edges into them given their reverses and successor ranges;
   // everything else stays where it is ----
+  // The changed lists' slots: the old one, or a new one at the end, with room, when a list
+  // outgrows it (the arrays grown once for all of those).
+  std::vector<NodeId>& changed_nodes = s.changed_nodes;
+  changed_nodes.clear();
+  const auto outgrows = [&](NodeId u, uint32_t len) {
+    return g.offsets_[u] + uint64_t{len} > g.slot_end_[u];
+  };
+  const auto room = [](uint32_t len) { return uint64_t{len} + len / 8 + 4; };
   {
     uint64_t more = 0;  // the slots of the lists that move
     for (NodeId u = 0; u < n; ++u)
       if (changed(u)) {
+        changed_nodes.push_back(u);
         const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
-        if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) more += uint64_t{len} + len / 8 + 4;
+        if (outgrows(u, len)) more += room(len);
       }
-    if (g.targets_.size() + more > std::numeric_limits<EdgeId>::max())
-      throw GraphTooLarge(n, g.targets_.size() + more, 0, true);
-    reserve_edges(g, g.targets_.size() + size_t(more));
+    const uint64_t at = g.targets_.size(), m = at + more;
+    if (m > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, m, 0, true);
+    reserve_edges(g, size_t(m));
+    g.targets_.resize(size_t(m));
+    g.lengths_.resize(size_t(m));
+    g.succ_.resize(2 * size_t(m));
+    g.reverse_.resize(size_t(m));
+    EdgeId next = EdgeId(at);
+    for (const NodeId u : changed_nodes) {
+      const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
+      if (outgrows(u, len)) {
+        g.offsets_[u] = next;
+        next += EdgeId(room(len));
+        g.slot_end_[u] = next;
+      }
+      g.ends_[u] = g.offsets_[u] + len;
+      written.push_back({g.offsets_[u], g.ends_[u]});
+    }
   }
-  const auto grow = [&](size_t m) {
-    g.targets_.resize(m);
-    g.lengths_.resize(m);
-    g.succ_.resize(2 * m);
-    g.reverse_.resize(m);
-  };
+  g.offsets_[n] = EdgeId(g.targets_.size());
   // The successor ranges of the edges into each changed list v: every edge into v is the
   // reverse of one of v's out-edges, and arrives from that edge's direction. taut_range's two
   // binary searches, done as one sweep: with q v's blocked cell, an out-edge in the first half
@@ -1388,23 +1407,6 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       range[f + (e - b0)] = {p, mid};
     }
   };
-  // The changed lists' slots: the old one, or a new one at the end when a list outgrows it.
-  std::vector<NodeId>& changed_nodes = s.changed_nodes;
-  changed_nodes.clear();
-  for (NodeId u = 0; u < n; ++u) {
-    if (!changed(u)) continue;
-    changed_nodes.push_back(u);
-    const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
-    if (g.offsets_[u] + uint64_t{len} > g.slot_end_[u]) {  // a new slot at the end, with room
-      const uint64_t at = g.targets_.size(), cap = uint64_t{len} + len / 8 + 4;
-      grow(size_t(at + cap));
-      g.offsets_[u] = EdgeId(at);
-      g.slot_end_[u] = EdgeId(at + cap);
-    }
-    g.ends_[u] = g.offsets_[u] + len;
-    written.push_back({g.offsets_[u], g.ends_[u]});
-  }
-  g.offsets_[n] = EdgeId(g.targets_.size());
   // The work on the changed lists, over the lists [i0, i1) of changed_nodes: all of them on
   // this thread, or (many entries) split in two by entries, the second part on another thread.
   // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
