@@ -667,6 +667,13 @@ Path path_arg(const py::handle& obj, size_t index) {
   return p;
 }
 
+// A threads argument (0: all cores); ValueError when negative.
+unsigned threads_arg(int threads) {
+  if (threads < 0)
+    throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
+  return unsigned(threads);
+}
+
 py::list smooth(const PyGraph& g, const py::object& paths, double clearance, double min_turn_radius,
                 std::optional<double> sample_spacing, double max_speed, double max_accel,
                 const std::string& frame, double min_obstacle, int threads) {
@@ -675,8 +682,7 @@ py::list smooth(const PyGraph& g, const py::object& paths, double clearance, dou
   const WorldFrame* world = g.map && g.map->frame ? &*g.map->frame : nullptr;
   if (frame == "world" && !world)
     throw py::value_error("frame='world' needs a map with a world frame (a ROS map)");
-  if (threads < 0)
-    throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
+  const unsigned workers = threads_arg(threads);
   const double unit = frame == "world" ? 1 / world->resolution : 1;
   TrajectoryOptions o;
   o.clearance = clearance * unit;
@@ -697,7 +703,7 @@ py::list smooth(const PyGraph& g, const py::object& paths, double clearance, dou
   {
     py::gil_scoped_release release;
     const TrajectoryPlanner planner(g.graph->grid(), min_cells);
-    ts = planner.plan_all(list, o, unsigned(threads));
+    ts = planner.plan_all(list, o, workers);
   }
   py::list out;
   for (const Trajectory& t : ts) out.append(make_trajectory(t, world));
@@ -810,12 +816,10 @@ std::vector<Cell> cells_arg(const CellsArg& arg, const char* what, const Grid& g
 // A new graph for `map` from `g` (the GIL released while updating).
 PyGraph updated_graph(const PyGraph& g, const std::vector<Cell>& blocked,
                       const std::vector<Cell>& freed, std::shared_ptr<PyMap> map, int threads) {
-  if (threads < 0)
-    throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
+  const unsigned t = threads_arg(threads);
   TangentGraph out;
   {
     py::gil_scoped_release release;
-    const unsigned t = unsigned(threads);
     out = map ? update_graph(*g.graph, map->grid, nullptr, nullptr, t)
               : update_graph(*g.graph, blocked, freed, nullptr, nullptr, t);
   }
@@ -1253,13 +1257,11 @@ PYBIND11_MODULE(_taut, m) {
   m.def(
       "build_graph",
       [](std::shared_ptr<PyMap> map, int threads) {
-        if (threads < 0)
-          throw py::value_error("threads must be >= 0 (0: all cores), got " +
-                                std::to_string(threads));
+        const unsigned workers = threads_arg(threads);
         TangentGraph g;
         {
           py::gil_scoped_release release;
-          g = TangentGraph::build(map->grid, {unsigned(threads)});
+          g = TangentGraph::build(map->grid, {workers});
         }
         return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
       },
