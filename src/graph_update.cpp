@@ -425,7 +425,6 @@ struct UpdateScratch {
   Part parts[2];
   std::vector<std::pair<EdgeId, EdgeId>> range;
   PieceScan piece_scan;
-  VisibilityScanner::ScanBuffer buf;
 };
 
 UpdateScratchHolder::UpdateScratchHolder() noexcept = default;
@@ -1054,7 +1053,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       removed.push_back({a, b});
       touched[a] = 1;
     }
-  VisibilityScanner::ScanBuffer& buf = s.buf;
+  VisibilityScanner::ScanBuffer& buf = s.parts[0].buf;  // the rescans run on this thread
   const VisibilityScanner& scanner = g.scanner_;
   // Every direction from the corners at the areas (the tangent ones: the two side quadrants of
   // the blocked cell, their axes included, and both horizontal rays).
