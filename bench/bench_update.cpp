@@ -8,8 +8,17 @@
 // others let a large update use a second one (update_graph's threads = 0), so the times are
 // wall-clock times. Quote medians:
 //   bench_update --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// "walk" is a rolling costmap: an obstacle of the block's size moving from place to place (64
+// places, each update blocks the next and frees the one before), each result made in the memory
+// of the graph before the one it updates. Its counters are percentiles over every update of the
+// run (p50, p90, p99, max, in ms: the slowest ones matter to a robot) and, per update, how many
+// lists moved out of their slots, how many of those into slots freed before, and the lists
+// moved together again (a full pass).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <random>
@@ -94,6 +103,70 @@ void BM_Update(benchmark::State& state, std::string name, int side, bool undo, b
   state.counters["changed_lists"] = double(total.changed_lists) / n;
 }
 
+// The moving obstacle's places: `count` blocks, each clear of the one before it (the last of
+// the first), their free cells.
+std::vector<std::vector<taut::Cell>> walk_places(const taut::Grid& grid, int side, size_t count) {
+  std::mt19937 rng(unsigned(side) * 104729u);
+  std::vector<std::vector<taut::Cell>> places;
+  const auto apart = [side](const taut::Cell& a, const taut::Cell& b) {
+    return std::abs(a.x - b.x) >= side || std::abs(a.y - b.y) >= side;
+  };
+  std::vector<taut::Cell> corners;
+  while (places.size() < count) {
+    const taut::Cell c{int(rng() % unsigned(grid.width() - side + 1)),
+                       int(rng() % unsigned(grid.height() - side + 1))};
+    if (grid.blocked(c) || (!corners.empty() && !apart(c, corners.back())) ||
+        (places.size() + 1 == count && !apart(c, corners.front())))
+      continue;
+    std::vector<taut::Cell> cells;
+    for (int y = c.y; y < c.y + side; ++y)
+      for (int x = c.x; x < c.x + side; ++x)
+        if (!grid.blocked(x, y)) cells.push_back({x, y});
+    corners.push_back(c);
+    places.push_back(std::move(cells));
+  }
+  return places;
+}
+
+void BM_Walk(benchmark::State& state, std::string name, int side) {
+  Fixture& f = fixture(name);
+  const auto places = walk_places(f.graph.grid(), side, 64);
+  taut::TangentGraph cur = f.graph, spare;
+  size_t i = 0;
+  const auto step = [&](taut::UpdateStats* stats) {
+    const size_t p = i++ % places.size();
+    const auto& before = places[(p + places.size() - 1) % places.size()];
+    taut::TangentGraph next =
+        taut::update_graph(cur, places[p], i == 1 ? std::vector<taut::Cell>{} : before, stats,
+                           &spare);
+    spare = std::move(cur);
+    cur = std::move(next);
+  };
+  for (size_t k = 0; k < places.size(); ++k) step(nullptr);  // one untimed round
+  std::vector<double> ms;
+  taut::UpdateStats stats, total;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    step(&stats);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(t);
+    ms.push_back(1e3 * t);
+    total.moved_lists += stats.moved_lists;
+    total.refilled_slots += stats.refilled_slots;
+    total.compactions += stats.compactions;
+  }
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&](double q) { return ms.empty() ? 0.0 : ms[size_t(q * double(ms.size() - 1))]; };
+  const double n = double(std::max<size_t>(1, ms.size()));
+  state.counters["p50"] = at(0.5);
+  state.counters["p90"] = at(0.9);
+  state.counters["p99"] = at(0.99);
+  state.counters["max"] = at(1.0);
+  state.counters["moved"] = double(total.moved_lists) / n;
+  state.counters["refilled"] = double(total.refilled_slots) / n;
+  state.counters["compactions"] = double(total.compactions) / n;
+}
+
 void BM_Rebuild(benchmark::State& state, std::string name, unsigned threads) {
   Fixture& f = fixture(name);
   for (auto _ : state) {
@@ -124,6 +197,15 @@ int register_all() {
               ->Unit(benchmark::kMillisecond)
               ->UseRealTime();
         }
+    for (const int side : {1, 8, 16, 64})
+      benchmark::RegisterBenchmark(
+          (std::string("update/") + m + "/" + std::to_string(side) + "x" + std::to_string(side) +
+           "/walk")
+              .c_str(),
+          BM_Walk, m, side)
+          ->Unit(benchmark::kMillisecond)
+          ->UseManualTime()
+          ->MinTime(2.0);
   }
   return 0;
 }

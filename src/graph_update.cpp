@@ -218,6 +218,15 @@ constexpr size_t kParallelCones = 2048;
 // Corners to scan toward an area with freed cells from which they are split over two threads.
 constexpr size_t kParallelScans = 256;
 
+// The free ranges of the edge arrays an update keeps: none smaller than a short list with its
+// room, at most kMostFreeSlots (the largest), each looked at when a list outgrows its slot.
+constexpr EdgeId kLeastFreeSlots = 8;
+constexpr size_t kMostFreeSlots = 256;
+
+// The slot a list of len edges gets when it moves: an eighth more room, so that it seldom moves
+// again.
+constexpr uint64_t room(uint64_t len) { return len + len / 8 + 4; }
+
 // f() on a new thread (the future waits for it when destroyed), or nothing (an invalid future)
 // when the system has no thread to give.
 template <class F>
@@ -424,6 +433,8 @@ struct UpdateScratch {
   };
   Part parts[2];
   std::vector<std::pair<EdgeId, EdgeId>> range;
+  std::vector<std::pair<EdgeId, EdgeId>> released;  // slots given up by this update
+  std::vector<EdgeId> shift;                        // per node, how far defragment moved it
   PieceScan piece_scan;
 };
 
@@ -468,6 +479,9 @@ class GraphUpdater {
   // work, which reads old and writes elsewhere until the lists are written).
   static void run_sync(TangentGraph& g, const TangentGraph& old, const SyncPlan& plan);
   static void reserve_edges(TangentGraph& g, size_t slots);
+  // The lists moved to the front of the edge arrays in the order they lie in, each slot cut to
+  // its list's room, the arrays cut after the last (in place: no new memory).
+  static void defragment(TangentGraph& g, std::vector<NodeId>& order, std::vector<EdgeId>& shift);
   // The first edge of [lo, hi), a run of h's list around pu in `order`, whose direction from pu
   // is not before d: where an edge of direction d is, or would go (a binary search).
   static EdgeId list_position(const TangentGraph& h, const AngleLess& order, Point pu, Point d,
@@ -614,16 +628,58 @@ std::string GraphUpdater::geometry_difference(const TangentGraph& a, const Tange
 
 // Room for `slots` edge slots and some more in g's edge arrays, so that lists moving to the end
 // seldom need new memory: a new array is a new mapping, and its pages faulted in cost far more
-// than an update (docs/dynamic.md).
+// than an update (docs/dynamic.md). Half as much again, about what the unused slots may reach
+// before a defragmentation: the pages beyond the arrays' end are only mapped, never touched.
 void GraphUpdater::reserve_edges(TangentGraph& g, size_t slots) {
   if (g.targets_.capacity() >= slots && g.lengths_.capacity() >= slots &&
       g.succ_.capacity() >= 2 * slots && g.reverse_.capacity() >= slots)
     return;
-  const size_t room = slots + slots / 16 + 1024;
+  const size_t room = slots + slots / 2 + 1024;
   g.targets_.reserve(room);
   g.lengths_.reserve(room);
   g.succ_.reserve(2 * room);
   g.reverse_.reserve(room);
+}
+
+void GraphUpdater::defragment(TangentGraph& g, std::vector<NodeId>& order,
+                              std::vector<EdgeId>& shift) {
+  const size_t n = g.nodes_.size();
+  order.resize(n);
+  for (NodeId u = 0; u < n; ++u) order[u] = u;
+  std::sort(order.begin(), order.end(),
+            [&](NodeId a, NodeId b) { return g.offsets_[a] < g.offsets_[b]; });
+  // Each list moves down (the slots are disjoint: the ones before it fill at most the room
+  // below it), so copying front to back never overwrites one not yet moved.
+  shift.resize(n);
+  EdgeId at = 0;
+  for (const NodeId u : order) {
+    const EdgeId b = g.offsets_[u], e = g.ends_[u];
+    const EdgeId slot = EdgeId(std::min<uint64_t>(g.slot_end_[u] - b, room(e - b)));
+    std::copy(g.targets_.begin() + b, g.targets_.begin() + e, g.targets_.begin() + at);
+    std::copy(g.lengths_.begin() + b, g.lengths_.begin() + e, g.lengths_.begin() + at);
+    std::copy(g.succ_.begin() + 2 * size_t{b}, g.succ_.begin() + 2 * size_t{e},
+              g.succ_.begin() + 2 * size_t{at});
+    std::copy(g.reverse_.begin() + b, g.reverse_.begin() + e, g.reverse_.begin() + at);
+    shift[u] = b - at;
+    g.offsets_[u] = at;
+    g.ends_[u] = at + (e - b);
+    g.slot_end_[u] = at + slot;
+    at += slot;
+  }
+  // Reverses and successor ranges point into the target's list: moved by its shift.
+  for (NodeId u = 0; u < n; ++u)
+    for (EdgeId e = g.offsets_[u]; e < g.ends_[u]; ++e) {
+      const EdgeId d = shift[g.targets_[e]];
+      g.reverse_[e] -= d;
+      g.succ_[2 * size_t{e}] -= d;
+      g.succ_[2 * size_t{e} + 1] -= d;
+    }
+  g.targets_.resize(at);
+  g.lengths_.resize(at);
+  g.succ_.resize(2 * size_t{at});
+  g.reverse_.resize(at);
+  g.offsets_[n] = at;
+  g.free_slots_.clear();
 }
 
 // What makes g's edge arrays equal to old's. When g is the graph old was updated from, or one
@@ -766,6 +822,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     g.slot_end_ = old.ends_;
   else
     g.slot_end_ = old.slot_end_;
+  g.free_slots_ = old.free_slots_;
+  std::vector<std::pair<EdgeId, EdgeId>>& released = s.released;
+  released.clear();
   const auto in_area = [&](int vx, int vy) {
     for (const Area& a : areas)
       if (a.has_vertex(vx, vy)) return true;
@@ -842,7 +901,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   {
     std::vector<uint8_t>& hole = s.hole;
     hole.assign(n, 0);
-    for (size_t i = next_hole; i < holes.size(); ++i) hole[holes[i]] = 1;
+    for (size_t i = next_hole; i < holes.size(); ++i) {
+      const NodeId h = holes[i];
+      hole[h] = 1;
+      // Its slot is given up: the node moving into the id brings its own, or the id is dropped.
+      if (g.offsets_[h] < g.slot_end_[h]) released.push_back({g.offsets_[h], g.slot_end_[h]});
+    }
     for (size_t i = next_hole; i < holes.size(); ++i) {
       const NodeId h = holes[i];
       while (n > 0 && hole[n - 1]) --n;
@@ -1342,33 +1406,54 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   const auto outgrows = [&](NodeId u, uint32_t len) {
     return g.offsets_[u] + uint64_t{len} > g.slot_end_[u];
   };
-  const auto room = [](uint32_t len) { return uint64_t{len} + len / 8 + 4; };
   {
-    uint64_t more = 0;  // the slots of the lists that move
-    for (NodeId u = 0; u < n; ++u)
-      if (changed(u)) {
-        changed_nodes.push_back(u);
-        const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
-        if (outgrows(u, len)) more += room(len);
-      }
-    const uint64_t at = g.targets_.size(), m = at + more;
-    if (m > std::numeric_limits<EdgeId>::max()) throw GraphTooLarge(n, m, 0, true);
-    reserve_edges(g, size_t(m));
-    g.targets_.resize(size_t(m));
-    g.lengths_.resize(size_t(m));
-    g.succ_.resize(2 * size_t(m));
-    g.reverse_.resize(size_t(m));
-    EdgeId next = EdgeId(at);
-    for (const NodeId u : changed_nodes) {
+    // A list that outgrows its slot moves into the smallest free range that holds it with room,
+    // or to the end of the arrays. The slot it leaves is free from the next update on (this
+    // one's reads of the old graph's slots are not all done yet).
+    const uint64_t at = g.targets_.size();
+    uint64_t next = at;
+    std::vector<std::pair<EdgeId, EdgeId>>& free_slots = g.free_slots_;
+    for (NodeId u = 0; u < n; ++u) {
+      if (!changed(u)) continue;
+      changed_nodes.push_back(u);
       const uint32_t len = lists[list_of[u]].second - lists[list_of[u]].first;
       if (outgrows(u, len)) {
-        g.offsets_[u] = next;
-        next += EdgeId(room(len));
-        g.slot_end_[u] = next;
+        if (g.offsets_[u] < g.slot_end_[u]) released.push_back({g.offsets_[u], g.slot_end_[u]});
+        const uint64_t want = room(len);
+        size_t best = free_slots.size();
+        for (size_t i = 0; i < free_slots.size(); ++i) {
+          const uint64_t size = free_slots[i].second - free_slots[i].first;
+          if (size >= want && (best == free_slots.size() ||
+                               size < free_slots[best].second - free_slots[best].first))
+            best = i;
+        }
+        ++stats.moved_lists;
+        if (best < free_slots.size()) {
+          ++stats.refilled_slots;
+          auto& [fb, fe] = free_slots[best];
+          g.offsets_[u] = fb;
+          g.slot_end_[u] = EdgeId(fb + want);
+          fb = g.slot_end_[u];
+          if (fe - fb < kLeastFreeSlots) {  // the rest is too small to hold a list: dropped
+            free_slots[best] = free_slots.back();
+            free_slots.pop_back();
+          }
+        } else {
+          if (next + want > std::numeric_limits<EdgeId>::max())
+            throw GraphTooLarge(n, next + want, 0, true);
+          g.offsets_[u] = EdgeId(next);
+          next += want;
+          g.slot_end_[u] = EdgeId(next);
+        }
       }
       g.ends_[u] = g.offsets_[u] + len;
       written.push_back({g.offsets_[u], g.ends_[u]});
     }
+    reserve_edges(g, size_t(next));
+    g.targets_.resize(size_t(next));
+    g.lengths_.resize(size_t(next));
+    g.succ_.resize(2 * size_t(next));
+    g.reverse_.resize(size_t(next));
   }
   g.offsets_[n] = EdgeId(g.targets_.size());
   // The successor ranges of the edges into each changed list v: every edge into v is the
@@ -1550,14 +1635,34 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     written_single.insert(written_single.end(), part.singles.begin(), part.singles.end());
   // ---- what the graph now is ----
   size_t live = 0;
-  for (NodeId u = 0; u < n; ++u) live += g.ends_[u] - g.offsets_[u];
+  uint64_t fit = 0;  // the slots of a defragmented layout at most
+  for (NodeId u = 0; u < n; ++u) {
+    live += g.ends_[u] - g.offsets_[u];
+    fit += room(g.ends_[u] - g.offsets_[u]);
+  }
   g.live_edges_ = live;
   g.compact_ = false;
   stats.slots = g.targets_.size();
-  // Unused slots beyond a quarter of the edges: the compact layout again (a full pass, so rare).
-  if (g.targets_.size() > live + live / 4 + 64) {
+  // The slots given up, free from now on; the largest ones kept when there are too many (the
+  // others stay unused until a compaction).
+  for (const auto& r : released)
+    if (r.second - r.first >= kLeastFreeSlots) g.free_slots_.push_back(r);
+  if (g.free_slots_.size() > kMostFreeSlots) {
+    const auto larger = [](const auto& a, const auto& b) {
+      return a.second - a.first > b.second - b.first;
+    };
+    std::nth_element(g.free_slots_.begin(), g.free_slots_.begin() + kMostFreeSlots,
+                     g.free_slots_.end(), larger);
+    g.free_slots_.resize(kMostFreeSlots);
+  }
+  // Unused slots beyond the lists' room and a quarter of the edges: the lists moved together
+  // again, in place (a full pass, so rare). Every slot changed: the next update made in this
+  // graph's memory copies all of it.
+  if (g.targets_.size() > fit + live / 4) {
     ++stats.compactions;
-    return g.compacted();
+    defragment(g, s.to_old, s.shift);
+    g.delta_.reset();
+    return g;
   }
   g.delta_ = std::move(delta);
   return g;
@@ -1645,8 +1750,16 @@ std::string GraphUpdater::layout_difference(const TangentGraph& g) {
     if (g.node_at(g.nodes_[u].vx, g.nodes_[u].vy) != int64_t{u})
       return at + ": the node lookup does not find it";
     live += e - b;
+    for (EdgeId x = b; x < cap; ++x) {
+      if (used[x]) return at + ": its slot overlaps another";
+      used[x] = 1;
+    }
+  }
+  if (g.compact_ && !g.free_slots_.empty()) return "a compact graph with free slots";
+  for (const auto& [b, e] : g.free_slots_) {
+    if (b >= e || e > slots) return "a free range outside the edge arrays";
     for (EdgeId x = b; x < e; ++x) {
-      if (used[x]) return at + ": its list overlaps another";
+      if (used[x]) return "a free range overlaps a slot or another free range";
       used[x] = 1;
     }
   }

@@ -120,6 +120,7 @@ void TangentGraph::set_compact(bool with_reach) {
     for (NodeId u = 0; u < nodes_.size(); ++u) set_reach(u);
   slot_end_.clear();
   rank_node_.clear();
+  free_slots_.clear();
   live_edges_ = targets_.size();
   compact_ = true;
   delta_.reset();

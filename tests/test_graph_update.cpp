@@ -385,6 +385,63 @@ TEST(GraphUpdate, CompactedIsTheFreshBuildAndTheFileIsTheSame) {
   EXPECT_GT(compactions, 0u);
 }
 
+TEST(GraphUpdate, ARollingLoopRefillsFreedSlotsAndDefragments) {
+  // A replanning loop: each update made in the memory of the graph before the one it updates.
+  // A moving obstacle makes lists outgrow their slots, later ones move into the slots those
+  // left; random changes on a small map leave enough unused slots for the lists to be moved
+  // together again, after which the next update copies the whole arrays into its spare.
+  const auto roll = [](TangentGraph g, int steps, auto&& change, UpdateStats& total) {
+    TangentGraph spare;
+    for (int step = 0; step < steps; ++step) {
+      std::vector<Cell> blocked, freed;
+      change(g.grid(), blocked, freed);
+      UpdateStats stats;
+      TangentGraph next = update_graph(g, blocked, freed, &stats, &spare, 1);
+      expect_equal(next, next.grid(), "step " + std::to_string(step));
+      if (::testing::Test::HasFatalFailure()) return;
+      total.moved_lists += stats.moved_lists;
+      total.refilled_slots += stats.refilled_slots;
+      total.compactions += stats.compactions;
+      spare = std::move(g);
+      g = std::move(next);
+    }
+  };
+  UpdateStats walk;
+  std::mt19937 rng(5);
+  std::vector<Cell> before;
+  const Grid berlin = load("Berlin_1_256");
+  roll(TangentGraph::build(berlin), 120,
+       [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
+         freed = before;
+         for (bool clear = false; !clear;) {
+           const int x0 = int(rng() % 250u), y0 = int(rng() % 250u);
+           blocked.clear();
+           clear = true;
+           for (int y = y0; y < y0 + 6; ++y)
+             for (int x = x0; x < x0 + 6; ++x)
+               if (!berlin.blocked(x, y)) {
+                 blocked.push_back({x, y});
+                 clear = clear && g.blocked(x, y) == false;
+               }
+         }
+         before = blocked;
+       },
+       walk);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(walk.moved_lists, 0u);
+  EXPECT_GT(walk.refilled_slots, 0u);
+  UpdateStats random;
+  std::mt19937 rng2(9);
+  roll(TangentGraph::build(test::random_grid(48, 40, 0.2, 4)), 250,
+       [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
+         random_change(g, rng2, blocked, freed);
+       },
+       random);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(random.refilled_slots, 0u);
+  EXPECT_GT(random.compactions, 0u);
+}
+
 TEST(GraphUpdate, DiffMaps) {
   const Grid a = test::grid_from_rows({"..@.", "....", "@..."});
   const Grid b = test::grid_from_rows({"....", ".@..", "@..@"});

@@ -27,7 +27,9 @@ struct UpdateStats {
   size_t checked_edges = 0;    ///< old edges through an area, re-checked or dropped
   size_t changed_lists = 0;    ///< adjacency lists that differ from the old graph's
   size_t slots = 0;            ///< the result's edge_slots() (unused ones included)
-  size_t compactions = 0;      ///< 1 when the result was put into the compact layout
+  size_t moved_lists = 0;      ///< changed lists that outgrew their slot and moved
+  size_t refilled_slots = 0;   ///< of those, the ones that moved into slots freed before
+  size_t compactions = 0;      ///< 1 when the lists were moved together again (in place)
 };
 
 /// The graph of `graph.grid()` with the cells in `blocked` blocked and those in `freed` free.

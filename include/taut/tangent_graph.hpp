@@ -10,6 +10,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "taut/geometry.hpp"
@@ -211,6 +212,9 @@ class TangentGraph {
   void set_reach(NodeId u);
   std::vector<EdgeId> slot_end_;
   std::vector<NodeId> rank_node_;
+  // Ranges [begin, end) of the edge arrays that no slot holds (the slots lists moved out of, of
+  // corners gone), for lists that outgrow theirs; the largest few, unordered (empty: compact).
+  std::vector<std::pair<EdgeId, EdgeId>> free_slots_;
   size_t live_edges_ = 0;  // directed edges in the lists
   bool compact_ = true;
   // Which graph this is and what an update changed, so that an update made in the memory of a
