@@ -136,9 +136,8 @@ void BM_Walk(benchmark::State& state, std::string name, int side) {
   const auto step = [&](taut::UpdateStats* stats) {
     const size_t p = i++ % places.size();
     const auto& before = places[(p + places.size() - 1) % places.size()];
-    taut::TangentGraph next =
-        taut::update_graph(cur, places[p], i == 1 ? std::vector<taut::Cell>{} : before, stats,
-                           &spare);
+    taut::TangentGraph next = taut::update_graph(
+        cur, places[p], i == 1 ? std::vector<taut::Cell>{} : before, stats, &spare);
     spare = std::move(cur);
     cur = std::move(next);
   };
@@ -156,7 +155,9 @@ void BM_Walk(benchmark::State& state, std::string name, int side) {
     total.compactions += stats.compactions;
   }
   std::sort(ms.begin(), ms.end());
-  const auto at = [&](double q) { return ms.empty() ? 0.0 : ms[size_t(q * double(ms.size() - 1))]; };
+  const auto at = [&](double q) {
+    return ms.empty() ? 0.0 : ms[size_t(q * double(ms.size() - 1))];
+  };
   const double n = double(std::max<size_t>(1, ms.size()));
   state.counters["p50"] = at(0.5);
   state.counters["p90"] = at(0.9);
@@ -198,11 +199,10 @@ int register_all() {
               ->UseRealTime();
         }
     for (const int side : {1, 8, 16, 64})
-      benchmark::RegisterBenchmark(
-          (std::string("update/") + m + "/" + std::to_string(side) + "x" + std::to_string(side) +
-           "/walk")
-              .c_str(),
-          BM_Walk, m, side)
+      benchmark::RegisterBenchmark((std::string("update/") + m + "/" + std::to_string(side) + "x" +
+                                    std::to_string(side) + "/walk")
+                                       .c_str(),
+                                   BM_Walk, m, side)
           ->Unit(benchmark::kMillisecond)
           ->UseManualTime()
           ->MinTime(2.0);

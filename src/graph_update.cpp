@@ -225,7 +225,9 @@ constexpr size_t kMostFreeSlots = 256;
 
 // The slot a list of len edges gets when it moves: an eighth more room, so that it seldom moves
 // again.
-constexpr uint64_t room(uint64_t len) { return len + len / 8 + 4; }
+constexpr uint64_t room(uint64_t len) {
+  return len + len / 8 + 4;
+}
 
 // f() on a new thread (the future waits for it when destroyed), or nothing (an invalid future)
 // when the system has no thread to give.

@@ -410,33 +410,35 @@ TEST(GraphUpdate, ARollingLoopRefillsFreedSlotsAndDefragments) {
   std::mt19937 rng(5);
   std::vector<Cell> before;
   const Grid berlin = load("Berlin_1_256");
-  roll(TangentGraph::build(berlin), 120,
-       [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
-         freed = before;
-         for (bool clear = false; !clear;) {
-           const int x0 = int(rng() % 250u), y0 = int(rng() % 250u);
-           blocked.clear();
-           clear = true;
-           for (int y = y0; y < y0 + 6; ++y)
-             for (int x = x0; x < x0 + 6; ++x)
-               if (!berlin.blocked(x, y)) {
-                 blocked.push_back({x, y});
-                 clear = clear && g.blocked(x, y) == false;
-               }
-         }
-         before = blocked;
-       },
-       walk);
+  roll(
+      TangentGraph::build(berlin), 120,
+      [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
+        freed = before;
+        for (bool clear = false; !clear;) {
+          const int x0 = int(rng() % 250u), y0 = int(rng() % 250u);
+          blocked.clear();
+          clear = true;
+          for (int y = y0; y < y0 + 6; ++y)
+            for (int x = x0; x < x0 + 6; ++x)
+              if (!berlin.blocked(x, y)) {
+                blocked.push_back({x, y});
+                clear = clear && g.blocked(x, y) == false;
+              }
+        }
+        before = blocked;
+      },
+      walk);
   if (HasFatalFailure()) return;
   EXPECT_GT(walk.moved_lists, 0u);
   EXPECT_GT(walk.refilled_slots, 0u);
   UpdateStats random;
   std::mt19937 rng2(9);
-  roll(TangentGraph::build(test::random_grid(48, 40, 0.2, 4)), 250,
-       [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
-         random_change(g, rng2, blocked, freed);
-       },
-       random);
+  roll(
+      TangentGraph::build(test::random_grid(48, 40, 0.2, 4)), 250,
+      [&](const Grid& g, std::vector<Cell>& blocked, std::vector<Cell>& freed) {
+        random_change(g, rng2, blocked, freed);
+      },
+      random);
   if (HasFatalFailure()) return;
   EXPECT_GT(random.refilled_slots, 0u);
   EXPECT_GT(random.compactions, 0u);
