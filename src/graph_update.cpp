@@ -12,11 +12,11 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <thread>
 #include <utility>
 
 #include "angle_order.hpp"
+#include "parallel.hpp"
 #include "visibility_impl.hpp"
 
 namespace taut {
@@ -229,31 +229,8 @@ constexpr uint64_t room(uint64_t len) {
   return len + len / 8 + 4;
 }
 
-// f() on a new thread (the future waits for it when destroyed), or nothing (an invalid future)
-// when the system has no thread to give.
-template <class F>
-std::future<void> on_a_thread(F&& f) {
-  try {
-    return std::async(std::launch::async, std::forward<F>(f));
-  } catch (const std::system_error&) {
-    return {};
-  }
-}
-
-// part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
-// a second thread, waited for (also when the first part throws; the second's exception is then
-// dropped, else rethrown).
-template <class Part>
-void run_in_parts(bool two, size_t split, size_t end, Part&& part) {
-  std::future<void> other;
-  if (two) other = on_a_thread([&] { part(1, split, end); });
-  if (!other.valid()) {
-    part(0, size_t{0}, end);
-    return;
-  }
-  part(0, size_t{0}, split);
-  other.get();
-}
+using detail::on_a_thread;
+using detail::run_in_parts;
 
 // The length, in cells, of the pieces an area's sides are cut into for scan_from_piece: the
 // longer, the fewer scans but the more corners each may report (8 did best on the London maps,

@@ -2,6 +2,7 @@
 #include "taut/tangent_graph.hpp"
 
 #include "angle_order.hpp"
+#include "parallel.hpp"
 #include "visibility_impl.hpp"
 
 #include <algorithm>
@@ -10,34 +11,16 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 namespace taut {
 
 namespace {
 
-// Runs body(i) for i in [0, n) on `threads` workers, in chunks taken from a shared counter.
+// The build's loops over the nodes, in chunks of 64 (detail::parallel_for).
+constexpr size_t kNodesPerChunk = 64;
 template <class Body>
 void parallel_for(size_t n, unsigned threads, Body&& body) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = unsigned(std::min<size_t>(threads, std::max<size_t>(1, n / 64)));
-  if (threads <= 1) {
-    for (size_t i = 0; i < n; ++i) body(i, 0u);
-    return;
-  }
-  std::atomic<size_t> next{0};
-  auto work = [&](unsigned worker) {
-    for (;;) {
-      const size_t begin = next.fetch_add(64);
-      if (begin >= n) return;
-      const size_t end = std::min(n, begin + 64);
-      for (size_t i = begin; i < end; ++i) body(i, worker);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
+  detail::parallel_for(n, threads, kNodesPerChunk, std::forward<Body>(body));
 }
 
 // A key for the angular order of an adjacency list (AngleLess::list_less without the collinear
@@ -555,9 +538,8 @@ TangentGraph TangentGraph::build(const Grid& grid, const BuildOptions& options) 
   }
   const size_t n = g.nodes_.size();
 
-  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
   // As many as parallel_for uses, before anything is allocated per thread.
-  threads = unsigned(std::clamp<size_t>(threads, 1, std::max<size_t>(1, n / 64)));
+  const unsigned threads = detail::worker_count(n, options.threads, kNodesPerChunk);
   const uint64_t budget = options.max_bytes;
   if (budget && graph_bytes(n, 0) > budget) throw GraphTooLarge(n, 0, budget, true);
   // Each worker scans into a vector of its own, reused, and copies each node's lower neighbours

@@ -17,14 +17,13 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
+#include "parallel.hpp"
 #include "taut/geometry.hpp"
 
 namespace taut {
@@ -754,28 +753,8 @@ std::vector<Trajectory> TrajectoryPlanner::plan_all(std::span<const Path> paths,
                                                     unsigned threads) const {
   validate(options);
   std::vector<Trajectory> out(paths.size());
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = unsigned(std::min<size_t>(threads, paths.size()));
-  if (threads <= 1) {
-    for (size_t i = 0; i < paths.size(); ++i) out[i] = plan(paths[i], options);
-    return out;
-  }
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::atomic<bool> failed{false};
-  auto work = [&] {
-    try {
-      for (size_t i = next++; i < paths.size() && !failed; i = next++)
-        out[i] = plan(paths[i], options);
-    } catch (...) {
-      if (!failed.exchange(true)) error = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  detail::parallel_for(paths.size(), threads, 1,
+                       [&](size_t i, unsigned) { out[i] = plan(paths[i], options); });
   return out;
 }
 

@@ -26,6 +26,7 @@ set(TAUT_TESTS
   test_limits
   test_trajectory
   test_query
+  test_parallel
 )
 foreach(t IN LISTS TAUT_TESTS)
   add_executable(${t} ${t}.cpp)
@@ -35,6 +36,9 @@ foreach(t IN LISTS TAUT_TESTS)
     TAUT_TEST_MAPS="${CMAKE_CURRENT_SOURCE_DIR}/maps")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The library's private thread helpers (src/parallel.hpp).
+target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # The paper's baselines (taut_baselines, not part of libtaut).
 target_link_libraries(test_baselines PRIVATE taut_baselines)
