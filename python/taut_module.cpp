@@ -86,12 +86,38 @@ struct PyMap {
   std::string kind;  // "movingai", "ros" or "array"
 };
 
+// The memory of a graph no one uses any more, for the next update of a graph of the same
+// lineage (one build or load and every graph updated from it) to be made in: update_graph's
+// spare, which `g = g.update(...)` in a loop would otherwise not have (a result in fresh memory
+// costs its page faults, more than the update on a large map). It holds at most one graph.
+struct SparePool {
+  std::mutex mutex;
+  std::unique_ptr<TangentGraph> spare;
+};
+
 struct PyGraph {
   std::shared_ptr<const TangentGraph> graph;
   std::shared_ptr<const PyMap> map;
   // The paths' class signatures, made at the first query (under the GIL).
   mutable std::shared_ptr<const HomotopyWords> words;
+  std::shared_ptr<SparePool> spares;
 };
+
+// A Python graph of g; when its last user lets it go (no query, no Python object, nothing holds
+// it), its memory goes to `spares` instead of back to the system.
+PyGraph make_graph(TangentGraph&& g, std::shared_ptr<const PyMap> map,
+                   std::shared_ptr<SparePool> spares = nullptr) {
+  if (!spares) spares = std::make_shared<SparePool>();
+  auto* own = new TangentGraph(std::move(g));
+  std::shared_ptr<const TangentGraph> graph(own, [spares](const TangentGraph* gone) {
+    std::unique_ptr<TangentGraph> next(const_cast<TangentGraph*>(gone));
+    std::unique_ptr<TangentGraph> before;  // the one it replaces, freed outside the lock
+    const std::lock_guard<std::mutex> lock(spares->mutex);
+    before = std::move(spares->spare);
+    spares->spare = std::move(next);
+  });
+  return PyGraph{std::move(graph), std::move(map), nullptr, std::move(spares)};
+}
 
 // One path of an answer. New per-path facts of the library go here and in make_path.
 struct PyPath {
@@ -820,15 +846,20 @@ PyGraph updated_graph(const PyGraph& g, const std::vector<Cell>& blocked,
   TangentGraph out;
   {
     py::gil_scoped_release release;
-    out = map ? update_graph(*g.graph, map->grid, nullptr, nullptr, t)
-              : update_graph(*g.graph, blocked, freed, nullptr, nullptr, t);
+    std::unique_ptr<TangentGraph> spare;  // taken: no other update can use it meanwhile
+    {
+      const std::lock_guard<std::mutex> lock(g.spares->mutex);
+      spare = std::move(g.spares->spare);
+    }
+    out = map ? update_graph(*g.graph, map->grid, nullptr, spare.get(), t)
+              : update_graph(*g.graph, blocked, freed, nullptr, spare.get(), t);
   }
   if (!map) {
     map = std::make_shared<PyMap>(*g.map);
     map->grid = out.grid();
     map->path.clear();  // no longer the file's map
   }
-  return PyGraph{std::make_shared<const TangentGraph>(std::move(out)), std::move(map), nullptr};
+  return make_graph(std::move(out), std::move(map), g.spares);
 }
 }  // namespace
 
@@ -1217,7 +1248,7 @@ PYBIND11_MODULE(_taut, m) {
               py::gil_scoped_release release;
               g = io::decode_graph(view, map->grid, "pickled taut.Graph");
             }
-            return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
+            return make_graph(std::move(g), map);
           }));
   pickle_by_state(graph_class);
   graph_class
@@ -1239,8 +1270,10 @@ PYBIND11_MODULE(_taut, m) {
           "is the changed map. Recomputes only what the change can affect, and equals a fresh\n"
           "build_graph of the changed map; this graph stays as it was (queries on it may run\n"
           "meanwhile: the GIL is released). threads: 1 keeps the update on this thread, 0 (all\n"
-          "cores) lets a large one use a second. ValueError for a cell outside the map or in\n"
-          "both, or threads < 0.")
+          "cores) lets a large one use a second. The result is made in the memory of a graph\n"
+          "of the same lineage that nothing holds any more, when there is one (g = g.update()\n"
+          "in a loop: the graph before). ValueError for a cell outside the map or in both, or\n"
+          "threads < 0.")
       .def(
           "update_from",
           [](const PyGraph& g, std::shared_ptr<PyMap> map, int threads) {
@@ -1263,7 +1296,7 @@ PYBIND11_MODULE(_taut, m) {
           py::gil_scoped_release release;
           g = TangentGraph::build(map->grid, {workers});
         }
-        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
+        return make_graph(std::move(g), map);
       },
       py::arg("map"), py::arg("threads") = 0,
       "Builds the tangent graph of a map (threads=0: all cores); the GIL is released meanwhile");
@@ -1275,7 +1308,7 @@ PYBIND11_MODULE(_taut, m) {
           py::gil_scoped_release release;
           g = io::load_graph(path, map->grid);
         }
-        return PyGraph{std::make_shared<const TangentGraph>(std::move(g)), map, nullptr};
+        return make_graph(std::move(g), map);
       },
       py::arg("path"), py::arg("map"),
       "Reads a graph file (Graph.save, taut graph -o) made for this map; raises\n"

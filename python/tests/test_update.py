@@ -119,6 +119,41 @@ def test_queries_on_the_old_graph_while_updating(berlin):
     assert got and all(lengths == want for lengths in got)
 
 
+def test_a_rolling_loop_never_reuses_a_graph_in_use(berlin, tmp_path):
+    # g = g.update(...) in a loop: each graph dropped gives its memory to the next update. The
+    # graphs still held (in a list, or queried on another thread) must stay as they were.
+    m, g = berlin
+    kept, errors = [], []
+    stop = threading.Event()
+    want = [p.length for p in g.find_paths((59, 72), (109, 214), 6)]
+
+    def query(graph):
+        try:
+            while not stop.is_set():
+                assert [p.length for p in graph.find_paths((59, 72), (109, 214), 6)] == want
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    t = threading.Thread(target=query, args=(g,))
+    t.start()
+    before = None
+    current = g
+    for i in range(24):
+        cells = block_cells(m, 12 + 9 * i, 30 + 7 * (i % 5), 6)
+        current = current.update(blocked=cells, freed=before or [])
+        before = cells
+        if i % 6 == 5:
+            kept.append((current, graph_bytes(current, tmp_path, "kept%d.tgraph" % i)))
+    stop.set()
+    t.join()
+    assert not errors
+    for i, (graph, data) in enumerate(kept):
+        assert graph_bytes(graph, tmp_path, "again%d.tgraph" % i) == data
+    fresh = taut.build_graph(current.map)
+    assert graph_bytes(current, tmp_path, "last.tgraph") == graph_bytes(fresh, tmp_path,
+                                                                        "fresh.tgraph")
+
+
 @pytest.mark.parametrize("kwargs,error,message", [
     ({"blocked": [(256, 0)]}, ValueError, r"update: blocked: cell \(256, 0\) is outside the "
                                           r"256x256 map"),
