@@ -86,15 +86,6 @@ struct PyMap {
   std::string kind;  // "movingai", "ros" or "array"
 };
 
-// The memory of a graph no one uses any more, for the next update of a graph of the same
-// lineage (one build or load and every graph updated from it) to be made in: update_graph's
-// spare, which `g = g.update(...)` in a loop would otherwise not have (a result in fresh memory
-// costs its page faults, more than the update on a large map). It holds at most one graph.
-struct SparePool {
-  std::mutex mutex;
-  std::unique_ptr<TangentGraph> spare;
-};
-
 struct PyGraph {
   std::shared_ptr<const TangentGraph> graph;
   std::shared_ptr<const PyMap> map;
@@ -103,19 +94,13 @@ struct PyGraph {
   std::shared_ptr<SparePool> spares;
 };
 
-// A Python graph of g; when its last user lets it go (no query, no Python object, nothing holds
-// it), its memory goes to `spares` instead of back to the system.
+// A Python graph of g. The graphs of one lineage (a build or load and every graph updated from
+// it) share a SparePool: each update is made in the memory of a graph of the lineage no one
+// holds any more (the one before, for g = g.update(...) in a loop), not in fresh memory.
 PyGraph make_graph(TangentGraph&& g, std::shared_ptr<const PyMap> map,
                    std::shared_ptr<SparePool> spares = nullptr) {
   if (!spares) spares = std::make_shared<SparePool>();
-  auto* own = new TangentGraph(std::move(g));
-  std::shared_ptr<const TangentGraph> graph(own, [spares](const TangentGraph* gone) {
-    std::unique_ptr<TangentGraph> next(const_cast<TangentGraph*>(gone));
-    std::unique_ptr<TangentGraph> before;  // the one it replaces, freed outside the lock
-    const std::lock_guard<std::mutex> lock(spares->mutex);
-    before = std::move(spares->spare);
-    spares->spare = std::move(next);
-  });
+  std::shared_ptr<const TangentGraph> graph = SparePool::share(std::move(g), spares);
   return PyGraph{std::move(graph), std::move(map), nullptr, std::move(spares)};
 }
 
@@ -846,11 +831,7 @@ PyGraph updated_graph(const PyGraph& g, const std::vector<Cell>& blocked,
   TangentGraph out;
   {
     py::gil_scoped_release release;
-    std::unique_ptr<TangentGraph> spare;  // taken: no other update can use it meanwhile
-    {
-      const std::lock_guard<std::mutex> lock(g.spares->mutex);
-      spare = std::move(g.spares->spare);
-    }
+    const std::unique_ptr<TangentGraph> spare = g.spares->take();
     out = map ? update_graph(*g.graph, map->grid, nullptr, spare.get(), t)
               : update_graph(*g.graph, blocked, freed, nullptr, spare.get(), t);
   }

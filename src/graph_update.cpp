@@ -1647,6 +1647,26 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   return g;
 }
 
+std::shared_ptr<const TangentGraph> SparePool::share(TangentGraph&& g,
+                                                     std::shared_ptr<SparePool> pool) {
+  auto own = std::make_unique<TangentGraph>(std::move(g));
+  if (!pool) return std::shared_ptr<const TangentGraph>(std::move(own));
+  return std::shared_ptr<const TangentGraph>(
+      own.release(), [pool = std::move(pool)](const TangentGraph* gone) {
+        // Nobody holds `gone` any more: it is the pool's (and the pool's last one is freed
+        // outside the lock).
+        std::unique_ptr<TangentGraph> back(const_cast<TangentGraph*>(gone)), before;
+        const std::lock_guard<std::mutex> lock(pool->mutex_);
+        before = std::move(pool->spare_);
+        pool->spare_ = std::move(back);
+      });
+}
+
+std::unique_ptr<TangentGraph> SparePool::take() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return std::move(spare_);
+}
+
 void diff_maps(const Grid& from, const Grid& to, std::vector<Cell>& blocked,
                std::vector<Cell>& freed) {
   if (from.width() != to.width() || from.height() != to.height())

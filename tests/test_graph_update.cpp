@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <random>
 
 #include "reference.hpp"
@@ -442,6 +443,42 @@ TEST(GraphUpdate, ARollingLoopRefillsFreedSlotsAndDefragments) {
   if (HasFatalFailure()) return;
   EXPECT_GT(random.refilled_slots, 0u);
   EXPECT_GT(random.compactions, 0u);
+}
+
+TEST(GraphUpdate, ASparePoolHandsOnlyGraphsNoOneHolds) {
+  auto pool = std::make_shared<SparePool>();
+  const Grid grid = test::random_grid(30, 24, 0.2, 8);
+  std::shared_ptr<const TangentGraph> first = SparePool::share(TangentGraph::build(grid), pool);
+  EXPECT_EQ(pool->take(), nullptr);  // held: not given back
+  std::shared_ptr<const TangentGraph> copy = first;
+  first.reset();
+  EXPECT_EQ(pool->take(), nullptr);  // still held by the copy
+  const TangentGraph* at = copy.get();
+  copy.reset();
+  std::unique_ptr<TangentGraph> back = pool->take();
+  ASSERT_NE(back, nullptr);
+  EXPECT_EQ(back.get(), at);
+  EXPECT_EQ(pool->take(), nullptr);  // taken once
+  // A loop updating the latest version, each update in the pool's graph: every version equals
+  // a fresh build, and the versions still held stay as they were.
+  std::mt19937 rng(21);
+  std::shared_ptr<const TangentGraph> latest = SparePool::share(std::move(*back), pool);
+  std::vector<std::shared_ptr<const TangentGraph>> held;
+  std::vector<Grid> held_grids;
+  for (int step = 0; step < 40; ++step) {
+    std::vector<Cell> blocked, freed;
+    random_change(latest->grid(), rng, blocked, freed);
+    const std::unique_ptr<TangentGraph> spare = pool->take();
+    TangentGraph next = update_graph(*latest, blocked, freed, nullptr, spare.get(), 1);
+    expect_equal(next, next.grid(), "step " + std::to_string(step));
+    if (HasFatalFailure()) return;
+    if (step % 10 == 3) {
+      held.push_back(latest);
+      held_grids.push_back(latest->grid());
+    }
+    latest = SparePool::share(std::move(next), pool);
+  }
+  for (size_t i = 0; i < held.size(); ++i) expect_equal(*held[i], held_grids[i], "held");
 }
 
 TEST(GraphUpdate, DiffMaps) {

@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,6 +60,25 @@ TangentGraph update_graph(const TangentGraph& graph, const Grid& new_grid,
 /// row-major order. Throws std::invalid_argument when the sizes differ.
 void diff_maps(const Grid& from, const Grid& to, std::vector<Cell>& blocked,
                std::vector<Cell>& freed);
+
+/// @brief Spares for graphs shared between threads as std::shared_ptr<const TangentGraph> (a
+/// version per update, each query holding the one it started on): a graph shared through
+/// share() comes back to its pool when its last holder lets it go, and take() hands it to the
+/// next update_graph as its spare. So a loop that updates the latest version gets the graph
+/// before the one it updates, as a replanning loop passes it, and a graph still held anywhere
+/// is never reused. Holds at most one graph (the last given back); safe from any thread.
+class SparePool {
+ public:
+  /// g, shared; when the last copy of the result is destroyed, g's memory goes to `pool`.
+  static std::shared_ptr<const TangentGraph> share(TangentGraph&& g,
+                                                   std::shared_ptr<SparePool> pool);
+  /// The graph given back last, or null; taken, so no other update gets it.
+  std::unique_ptr<TangentGraph> take();
+
+ private:
+  std::mutex mutex_;
+  std::unique_ptr<TangentGraph> spare_;
+};
 
 /// Empty when the two graphs are equal: the same map, nodes, lists (in order), successor
 /// ranges, reverses and lengths; otherwise the first difference, in words (the update's tests,

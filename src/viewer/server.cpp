@@ -298,13 +298,14 @@ Reply ViewerServer::Impl::update(const Params& params) const {
   UpdateStats stats;
   TangentGraph g;
   try {
-    g = update_graph(*base->graph, blocked, freed, &stats);
+    const std::unique_ptr<TangentGraph> spare = spares->take();
+    g = update_graph(*base->graph, blocked, freed, &stats, spare.get());
   } catch (const std::invalid_argument& e) {
     throw BadRequest(e.what());
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   std::shared_ptr<const Version> next =
-      make_version(std::make_shared<const TangentGraph>(std::move(g)), base->number + 1);
+      make_version(SparePool::share(std::move(g), spares), base->number + 1);
   {
     std::lock_guard<std::mutex> lock(version_mutex);
     version = next;

@@ -17,6 +17,7 @@
 #include "responses.hpp"
 #include "server.hpp"
 #include "server_http.hpp"
+#include "taut/graph_update.hpp"
 #include "taut/homotopy.hpp"
 #include "taut/tangent_graph.hpp"
 
@@ -87,6 +88,8 @@ struct ViewerServer::Impl {
   mutable std::mutex version_mutex;
   mutable std::shared_ptr<const Version> version;
   mutable std::mutex update_mutex;  // one edit at a time
+  // The graphs the edits made: each edit is made in the memory of one no request holds any more.
+  std::shared_ptr<SparePool> spares = std::make_shared<SparePool>();
   std::shared_ptr<const Version> current() const {
     std::lock_guard<std::mutex> lock(version_mutex);
     return version;
