@@ -1623,7 +1623,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   g.compact_ = false;
   stats.slots = g.targets_.size();
   // The slots given up, free from now on; the largest ones kept when there are too many (the
-  // others stay unused until a compaction).
+  // others stay unused until a defragmentation).
   for (const auto& r : released)
     if (r.second - r.first >= kLeastFreeSlots) g.free_slots_.push_back(r);
   if (g.free_slots_.size() > kMostFreeSlots) {
