@@ -204,8 +204,11 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 
 // Slots to copy (a scattered one counting 4) from which the edge arrays of the graph an update
 // is made in are brought up to date on a second thread: below, starting one costs more than
-// the copy.
+// the copy. A quarter of that on graphs of at least kParallelListsSlots edge slots, where the
+// copy mostly waits for memory (on London_2_1024 it took 3 to 9% off blocks of 1 to 64 x 64
+// cells; on London_2_512 it cost 5 to 7% for 16 x 16).
 constexpr size_t kParallelSync = size_t{1} << 18;
+constexpr size_t kParallelSyncLarge = size_t{1} << 16;
 // Entries of the changed lists from which the work on them is split over two threads, on graphs
 // of at least kParallelListsSlots edge slots: that work mostly waits for memory (the slots of
 // the edges into the lists lie all over the arrays), which a second thread overlaps when the
@@ -789,7 +792,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
     return hardware >= 2;
   };
-  if (threaded(plan.work, kParallelSync)) syncing = on_a_thread([&] { run_sync(g, old, plan); });
+  const size_t sync_least =
+      old.targets_.size() >= kParallelListsSlots ? kParallelSyncLarge : kParallelSync;
+  if (threaded(plan.work, sync_least)) syncing = on_a_thread([&] { run_sync(g, old, plan); });
   if (!syncing.valid()) run_sync(g, old, plan);
   patch_geometry(g, old, grid, changes, plan.used);
   g.version_ = std::make_shared<const char>();
