@@ -218,8 +218,10 @@ constexpr size_t kParallelLists = size_t{1} << 15;
 constexpr size_t kParallelListsSlots = size_t{1} << 20;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
-// Corners to scan toward an area with freed cells from which they are split over two threads.
+// Corners to scan toward an area with freed cells from which they are split over two threads,
+// taken in chunks of kScansPerChunk.
 constexpr size_t kParallelScans = 256;
+constexpr size_t kScansPerChunk = 16;
 
 // The free ranges of the edge arrays an update keeps: none smaller than a short list with its
 // room, at most kMostFreeSlots (the largest), each looked at when a list outgrows its slot.
@@ -412,6 +414,7 @@ struct UpdateScratch {
     std::vector<EdgeId> singles;
     std::vector<std::pair<NodeId, NodeId>> removed, added;
     VisibilityScanner::ScanBuffer buf;
+    size_t scans = 0;
   };
   Part parts[2];
   std::vector<std::pair<EdgeId, EdgeId>> range;
@@ -1198,12 +1201,14 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     side(0, a.y0, -1, a.x0, a.x1, true);
     side(2, a.x0, -1, a.y0, a.y1, false);     // left, transposed: x is the map's y
     side(3, a.x1 + 1, 1, a.y0, a.y1, false);  // right
-    // The scans, on two threads when there are many (each with its own output).
-    size_t scans[2] = {0, 0};
-    s.parts[1].added.clear();
-    const auto scan_part = [&](int t, size_t c0, size_t c1) {
+    // The scans, on two threads when there are many (each with its own output), in chunks
+    // taken by whichever is free: a scan's cost varies with how far its corner sees.
+    for (auto& part : s.parts) {
+      part.added.clear();
+      part.scans = 0;
+    }
+    const auto scan_part = [&](unsigned t, size_t c0, size_t c1) {
       std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].added;
-      out.clear();
       VisibilityScanner::ScanBuffer& sbuf = s.parts[t].buf;
       for (size_t c = c0; c < c1; ++c) {
         const Candidate& cand = candidates[c];
@@ -1235,7 +1240,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
           by0 = std::min(by0, y0);
           by1 = std::max(by1, y1);
         }
-        ++scans[t];
+        ++s.parts[t].scans;
         // Downward only: the side quadrant (-t, +1) (the other downward one is not
         // tangent at u), and the ray to the right.
         const int sx = -nu.quadrant.type();
@@ -1255,9 +1260,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
         if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
       }
     };
-    run_in_parts(threaded(candidates.size(), kParallelScans), candidates.size() / 2,
-                 candidates.size(), scan_part);
-    stats.cone_scans += scans[0] + scans[1];
+    detail::parallel_for(candidates.size(), threaded(candidates.size(), kParallelScans) ? 2 : 1,
+                         kScansPerChunk,
+                         [&](size_t c, unsigned t) { scan_part(t, c, c + 1); });
+    stats.cone_scans += s.parts[0].scans + s.parts[1].scans;
     for (const auto& part : s.parts)
       for (const auto& [u, w] : part.added) {
         added.push_back({u, w});
