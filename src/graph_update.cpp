@@ -1261,8 +1261,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
     };
     detail::parallel_for(candidates.size(), threaded(candidates.size(), kParallelScans) ? 2 : 1,
-                         kScansPerChunk,
-                         [&](size_t c, unsigned t) { scan_part(t, c, c + 1); });
+                         kScansPerChunk, [&](size_t c, unsigned t) { scan_part(t, c, c + 1); });
     stats.cone_scans += s.parts[0].scans + s.parts[1].scans;
     for (const auto& part : s.parts)
       for (const auto& [u, w] : part.added) {
