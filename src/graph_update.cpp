@@ -1207,61 +1207,59 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       part.added.clear();
       part.scans = 0;
     }
-    const auto scan_part = [&](unsigned t, size_t c0, size_t c1) {
+    const auto scan_one = [&](unsigned t, size_t c) {
       std::vector<std::pair<NodeId, NodeId>>& out = s.parts[t].added;
       VisibilityScanner::ScanBuffer& sbuf = s.parts[t].buf;
-      for (size_t c = c0; c < c1; ++c) {
-        const Candidate& cand = candidates[c];
-        const NodeId u = cand.u;
-        const Node& nu = g.nodes_[u];
-        const Point pu = nu.point();
-        const auto visit = [&](int vx, int vy) {
-          const int64_t w = g.node_at(vx, vy);
-          if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
-          const Point pw = vertex_point(vx, vy), d = pw - pu;
-          if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
-              !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
-            return;
-          out.push_back({u, NodeId(w)});
-          out.push_back({NodeId(w), u});
-        };
-        // The box around the parts of the sides (doubled coordinates): the directions
-        // from u to it hold every edge through the area that u may have.
-        int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
-        int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
-        for (int k = 0; k < 4; ++k) {
-          if (cand.lo[k] > cand.hi[k]) continue;
-          const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
-          const int64_t x1 = k < 2 ? cand.hi[k] : x0;
-          const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
-          const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
-          bx0 = std::min(bx0, x0);
-          bx1 = std::max(bx1, x1);
-          by0 = std::min(by0, y0);
-          by1 = std::max(by1, y1);
-        }
-        ++s.parts[t].scans;
-        // Downward only: the side quadrant (-t, +1) (the other downward one is not
-        // tangent at u), and the ray to the right.
-        const int sx = -nu.quadrant.type();
-        // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
-        const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
-        const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
-        if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
-          // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx
-          // and the largest dy, largest at the largest dx and the least dy (infinite
-          // at dy = 0).
-          const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
-          const VisibilityScanner::Slope hi = by0 - y0 <= 0
-                                                  ? VisibilityScanner::Slope{1, 0}
-                                                  : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
-          scanner.scan_cone(pu, sx, 1, lo, hi, sbuf, visit);
-        }
-        if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
+      const Candidate& cand = candidates[c];
+      const NodeId u = cand.u;
+      const Node& nu = g.nodes_[u];
+      const Point pu = nu.point();
+      const auto visit = [&](int vx, int vy) {
+        const int64_t w = g.node_at(vx, vy);
+        if (w < 0 || NodeId(w) == u || at_area[size_t(w)]) return;
+        const Point pw = vertex_point(vx, vy), d = pw - pu;
+        if (!a.touches(pu, pw) || !tangent_direction(nu.quadrant, d) ||
+            !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
+          return;
+        out.push_back({u, NodeId(w)});
+        out.push_back({NodeId(w), u});
+      };
+      // The box around the parts of the sides (doubled coordinates): the directions
+      // from u to it hold every edge through the area that u may have.
+      int64_t bx0 = std::numeric_limits<int64_t>::max(), by0 = bx0;
+      int64_t bx1 = std::numeric_limits<int64_t>::min(), by1 = bx1;
+      for (int k = 0; k < 4; ++k) {
+        if (cand.lo[k] > cand.hi[k]) continue;
+        const int64_t x0 = k < 2 ? cand.lo[k] : k == 2 ? a.X0() : a.X1();
+        const int64_t x1 = k < 2 ? cand.hi[k] : x0;
+        const int64_t y0 = k >= 2 ? cand.lo[k] : k == 0 ? a.Y0() : a.Y1();
+        const int64_t y1 = k >= 2 ? cand.hi[k] : y0;
+        bx0 = std::min(bx0, x0);
+        bx1 = std::max(bx1, x1);
+        by0 = std::min(by0, y0);
+        by1 = std::max(by1, y1);
       }
+      ++s.parts[t].scans;
+      // Downward only: the side quadrant (-t, +1) (the other downward one is not
+      // tangent at u), and the ray to the right.
+      const int sx = -nu.quadrant.type();
+      // The box and the source in the quadrant's canonical frame (dx >= 0, dy > 0).
+      const int64_t x0 = sx > 0 ? pu.x : W2 - pu.x, y0 = pu.y;
+      const int64_t ax0 = sx > 0 ? bx0 : W2 - bx1, ax1 = sx > 0 ? bx1 : W2 - bx0;
+      if (by1 > y0 && ax1 >= x0) {  // some point of the box in this quadrant
+        // Slopes dx/dy over the box's part in the quadrant: smallest at the least dx
+        // and the largest dy, largest at the largest dx and the least dy (infinite
+        // at dy = 0).
+        const VisibilityScanner::Slope lo{std::max<int64_t>(ax0 - x0, 0), by1 - y0};
+        const VisibilityScanner::Slope hi = by0 - y0 <= 0
+                                                ? VisibilityScanner::Slope{1, 0}
+                                                : VisibilityScanner::Slope{ax1 - x0, by0 - y0};
+        scanner.scan_cone(pu, sx, 1, lo, hi, sbuf, visit);
+      }
+      if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
     };
     detail::parallel_for(candidates.size(), threaded(candidates.size(), kParallelScans) ? 2 : 1,
-                         kScansPerChunk, [&](size_t c, unsigned t) { scan_part(t, c, c + 1); });
+                         kScansPerChunk, [&](size_t c, unsigned t) { scan_one(t, c); });
     stats.cone_scans += s.parts[0].scans + s.parts[1].scans;
     for (const auto& part : s.parts)
       for (const auto& [u, w] : part.added) {
@@ -1385,11 +1383,11 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   }
 
   if (syncing.valid()) syncing.get();
-  // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, at
-  // the end of the arrays), the edges into them given their reverses and successor ranges;
-  // everything else stays where it is ----
-  // The changed lists' slots: the old one, or a new one at the end, with room, when a list
-  // outgrows it (the arrays grown once for all of those).
+  // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, in
+  // a free range or at the end of the arrays), the edges into them given their reverses and
+  // successor ranges; everything else stays where it is ----
+  // The changed lists' slots: the old one or, when a list outgrows it, a new one with room (the
+  // arrays grown once for all of those that go to the end).
   std::vector<NodeId>& changed_nodes = s.changed_nodes;
   changed_nodes.clear();
   const auto outgrows = [&](NodeId u, uint32_t len) {
