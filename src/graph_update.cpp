@@ -206,7 +206,9 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 // is made in are brought up to date on a second thread: below, starting one costs more than
 // the copy. A quarter of that on graphs of at least kParallelListsSlots edge slots, where the
 // copy mostly waits for memory (on London_2_1024 it took 3 to 9% off blocks of 1 to 64 x 64
-// cells; on London_2_512 it cost 5 to 7% for 16 x 16).
+// cells; on London_2_512 it cost 5 to 7% for 16 x 16), and in an update that frees cells,
+// whose scans keep this thread busy while the copy runs (on London_2_512 it took 10 to 18% off
+// freeing 8 x 8 and 16 x 16 blocks).
 constexpr size_t kParallelSync = size_t{1} << 18;
 constexpr size_t kParallelSyncLarge = size_t{1} << 16;
 // Entries of the changed lists from which the work on them is split over two threads, on graphs
@@ -218,6 +220,15 @@ constexpr size_t kParallelLists = size_t{1} << 15;
 constexpr size_t kParallelListsSlots = size_t{1} << 20;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
+// Entries of the old lists of the touched nodes from which they are merged on two threads, on
+// graphs of at least kParallelListsSlots edge slots: like the work on the changed lists, the
+// merge mostly waits for memory there (on London_2_1024 it took 4 to 6% off blocks of 16 x 16
+// and 64 x 64 cells; on London_2_512 it cost 10% for those).
+constexpr size_t kParallelMerge = size_t{1} << 15;
+// Corners at the areas to scan anew from which they are split over two threads, taken in chunks
+// of kRescansPerChunk (each scans every tangent direction, about 10 us on London_2_512).
+constexpr size_t kParallelRescans = 16;
+constexpr size_t kRescansPerChunk = 4;
 // Corners to scan toward an area with freed cells from which they are split over two threads,
 // taken in chunks of kScansPerChunk.
 constexpr size_t kParallelScans = 256;
@@ -396,16 +407,28 @@ struct UpdateScratch {
     EdgeId e, lo, oe;
     uint32_t f;  // e's entry in `flat`
   };
-  std::vector<NodeId> to_new, holes, to_old, added_ids, flat, ids, extra, flat_src, pos, src_ids,
-      at;
-  std::vector<uint8_t> is_new, hole, at_area, touched, gone;
+  std::vector<NodeId> to_new, holes, to_old, added_ids;
+  std::vector<uint8_t> is_new, hole, at_area, touched;
   std::vector<std::pair<NodeId, NodeId>> moved, removed, added;
   std::vector<Candidate> candidates;
-  std::vector<uint32_t> candidate_of, list_of, pos_base, removed_at, added_at, extra_k, extra_flat,
-      extra_begin;
+  std::vector<uint32_t> candidate_of, list_of, pos_base, removed_at, added_at;
   std::vector<NodeId> removed_to, added_to;
-  std::vector<std::pair<uint32_t, uint32_t>> lists;
-  std::vector<NodeId> changed_nodes;
+  // The changed lists merged by each of two threads (a range of nodes each; the second's are
+  // appended to the first's, which then holds them all), on cache lines of their own.
+  struct alignas(128) Merged {
+    std::vector<std::pair<uint32_t, uint32_t>> lists;
+    std::vector<NodeId> flat, listed;  // listed: the node of each list
+    std::vector<EdgeId> flat_src, pos;
+    std::vector<uint32_t> extra_flat, extra_begin;
+    size_t changed = 0;
+    // Per list while it is merged.
+    std::vector<NodeId> ids, extra;
+    std::vector<EdgeId> src_ids, at;
+    std::vector<uint32_t> extra_k;
+    std::vector<uint8_t> gone;  // per node, cleared again after each list
+  };
+  Merged merged[2];
+  std::vector<NodeId> changed_nodes, rescanned;
   std::vector<std::pair<NodeId, uint32_t>> cones;  // (old node, area)
   // What each of two threads writes, on cache lines of its own (a vector's end, moved at
   // every push, shared with the other thread's would be fetched back and forth).
@@ -795,8 +818,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
     return hardware >= 2;
   };
+  const bool frees = std::any_of(areas.begin(), areas.end(), [](const Area& a) { return a.freed; });
   const size_t sync_least =
-      old.targets_.size() >= kParallelListsSlots ? kParallelSyncLarge : kParallelSync;
+      frees || old.targets_.size() >= kParallelListsSlots ? kParallelSyncLarge : kParallelSync;
   if (threaded(plan.work, sync_least)) syncing = on_a_thread([&] { run_sync(g, old, plan); });
   if (!syncing.valid()) run_sync(g, old, plan);
   patch_geometry(g, old, grid, changes, plan.used);
@@ -1104,14 +1128,19 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       removed.push_back({a, b});
       touched[a] = 1;
     }
-  VisibilityScanner::ScanBuffer& buf = s.parts[0].buf;  // the rescans run on this thread
   const VisibilityScanner& scanner = g.scanner_;
   // Every direction from the corners at the areas (the tangent ones: the two side quadrants of
-  // the blocked cell, their axes included, and both horizontal rays).
-  for (NodeId u = 0; u < n; ++u) {
-    if (!at_area[u]) continue;
-    ++stats.rescanned_nodes;
-    touched[u] = 1;
+  // the blocked cell, their axes included, and both horizontal rays), on two threads when there
+  // are many, each with its own output.
+  std::vector<NodeId>& rescanned = s.rescanned;
+  rescanned.clear();
+  for (NodeId u = 0; u < n; ++u)
+    if (at_area[u]) rescanned.push_back(u);
+  stats.rescanned_nodes += rescanned.size();
+  for (auto& part : s.parts) part.added.clear();
+  const auto rescan = [&](size_t i, unsigned part) {
+    std::vector<std::pair<NodeId, NodeId>>& out = s.parts[part].added;
+    const NodeId u = rescanned[i];
     const Point pu = g.nodes_[u].point();
     const int t = g.nodes_[u].quadrant.type();
     const auto visit = [&](int vx, int vy) {
@@ -1121,17 +1150,24 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       if (!tangent_direction(g.nodes_[u].quadrant, d) ||
           !tangent_direction(g.nodes_[size_t(w)].quadrant, d))
         return;
-      added.push_back({u, NodeId(w)});
-      if (!at_area[size_t(w)]) {  // an area corner's own scan adds the other direction
-        added.push_back({NodeId(w), u});
-        touched[size_t(w)] = 1;
-      }
+      out.push_back({u, NodeId(w)});
+      // An area corner's own scan adds the other direction.
+      if (!at_area[size_t(w)]) out.push_back({NodeId(w), u});
     };
+    VisibilityScanner::ScanBuffer& buf = s.parts[part].buf;
     scanner.scan_quadrant(pu, -t, 1, true, buf, visit);
     scanner.scan_quadrant(pu, t, -1, true, buf, visit);
     scanner.scan_horizontal(pu, 1, visit);
     scanner.scan_horizontal(pu, -1, visit);
-  }
+  };
+  detail::parallel_for(rescanned.size(), threaded(rescanned.size(), kParallelRescans) ? 2 : 1,
+                       kRescansPerChunk, rescan);
+  for (const NodeId u : rescanned) touched[u] = 1;
+  for (const auto& part : s.parts)
+    for (const auto& [a, b] : part.added) {
+      added.push_back({a, b});
+      touched[a] = 1;
+    }
   // The other corners toward each area with freed cells: the edges through it now. Only the
   // corners that may see the area are scanned, each only toward the parts of the sides it may
   // see them through and only downward: an edge through the area from u outside first meets the
@@ -1277,110 +1313,156 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Changed lists: list_of[u] indexes `lists` (kNone: unchanged), whose (begin, end) index `flat`.
   std::vector<uint32_t>& list_of = s.list_of;
   list_of.assign(n, kNone);
-  std::vector<std::pair<uint32_t, uint32_t>>& lists = s.lists;
-  lists.clear();
-  std::vector<NodeId>&flat = s.flat, &ids = s.ids;
-  flat.clear();
   const auto changed = [&](NodeId u) { return list_of[u] != kNone; };
-  std::vector<NodeId>& extra = s.extra;
-  std::vector<uint8_t>& gone = s.gone;  // the targets of u's removed edges, while u is merged
-  gone.assign(n, 0);
   // Per entry of `flat`, the old edge it is (kNone: an added one); per changed list merged from
   // its old one, where each old edge went: pos[pos_base[u] + i] is the index in u's new list of
   // the i-th edge of its old list (kNone: dropped). They give the reverses without searching.
-  std::vector<EdgeId>&flat_src = s.flat_src, &pos = s.pos, &src_ids = s.src_ids, &at = s.at;
-  flat_src.clear();
-  pos.clear();
-  std::vector<uint32_t>& pos_base = s.pos_base;
-  pos_base.assign(n, kNone);
   // Per changed list (by its index in `lists`), the entries of `flat` that are added edges of a
   // merged list: extra_flat[extra_begin[i]] .. extra_flat[extra_begin[i + 1] - 1].
-  std::vector<uint32_t>&extra_k = s.extra_k, &extra_flat = s.extra_flat,
-  &extra_begin = s.extra_begin;
-  extra_flat.clear();
-  extra_begin.assign(1, 0);
-  for (NodeId u = 0; u < n; ++u) {
-    if (!touched[u]) continue;
-    // The old list (in angular order) without the edges removed or to area corners, merged with
-    // the edges added (in that order too: an added edge is never in the rest of the old list).
-    const NodeId ou = to_old[u];
-    const Point pu = g.nodes_[u].point();
-    const AngleLess order{-g.nodes_[u].quadrant.dir()};
-    const auto before = [&](NodeId a, NodeId b) {
-      return order.list_less(g.nodes_[a].point() - pu, g.nodes_[b].point() - pu);
-    };
-    const auto rb = removed_to.begin() + removed_at[u], re = removed_to.begin() + removed_at[u + 1];
-    // The added edges in angular order, each once (a node is equal only to itself in the
-    // order, so its copies end up side by side).
-    extra.assign(added_to.begin() + added_at[u], added_to.begin() + added_at[u + 1]);
-    std::sort(extra.begin(), extra.end(), before);
-    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
-    // Written into buffers sized for the longest outcome (the old list and every added edge).
-    const bool merged = ou != kNone && !at_area[u];
-    const EdgeId b0 = merged ? old.offsets_[ou] : 0, b1 = merged ? old.ends_[ou] : 0;
-    ids.resize(size_t{b1 - b0} + extra.size());
-    src_ids.resize(ids.size());
-    size_t k = 0, x = 0;
-    extra_k.clear();
-    const size_t pos_at = pos.size();
-    pos.resize(pos_at + (b1 - b0));
-    for (auto it = rb; it != re; ++it) gone[*it] = 1;
-    if (merged) {
-      // Where each added edge goes in the old list (binary searches: usually one or two edges
-      // are added to a long list), then the old list with them merged in.
-      at.clear();
-      size_t kept = 0;
-      for (const NodeId w : extra) {
-        const EdgeId p = list_position(old, order, pu, g.nodes_[w].point() - pu,
-                                       at.empty() ? b0 : at.back(), b1);
-        // An old edge found again (through an area where cells were only freed): the old
-        // entry stays.
-        if (p < b1 && to_new[old.targets_[p]] == w && !at_area[w] && !gone[w]) continue;
-        at.push_back(p);
-        extra[kept++] = w;
-      }
-      extra.resize(kept);
-      for (EdgeId e = b0; e < b1; ++e) {
-        while (x < extra.size() && at[x] == e) {
-          extra_k.push_back(uint32_t(k));
-          ids[k] = extra[x++];
-          src_ids[k++] = kNone;
+  std::vector<uint32_t>& pos_base = s.pos_base;
+  pos_base.assign(n, kNone);
+  // The touched lists of nodes [u0, u1) merged into m (list_of and pos_base relative to m's
+  // own lists and pos).
+  const auto merge_lists = [&](UpdateScratch::Merged& m, NodeId u0, NodeId u1) {
+    std::vector<std::pair<uint32_t, uint32_t>>& lists = m.lists;
+    std::vector<NodeId>&flat = m.flat, &ids = m.ids, &extra = m.extra;
+    std::vector<EdgeId>&flat_src = m.flat_src, &pos = m.pos, &src_ids = m.src_ids, &at = m.at;
+    std::vector<uint32_t>&extra_k = m.extra_k, &extra_flat = m.extra_flat,
+    &extra_begin = m.extra_begin;
+    std::vector<uint8_t>& gone = m.gone;  // the targets of u's removed edges, while u is merged
+    lists.clear();
+    flat.clear();
+    m.listed.clear();
+    flat_src.clear();
+    pos.clear();
+    extra_flat.clear();
+    extra_begin.assign(1, 0);
+    gone.assign(n, 0);
+    m.changed = 0;
+    for (NodeId u = u0; u < u1; ++u) {
+      if (!touched[u]) continue;
+      // The old list (in angular order) without the edges removed or to area corners, merged with
+      // the edges added (in that order too: an added edge is never in the rest of the old list).
+      const NodeId ou = to_old[u];
+      const Point pu = g.nodes_[u].point();
+      const AngleLess order{-g.nodes_[u].quadrant.dir()};
+      const auto before = [&](NodeId a, NodeId b) {
+        return order.list_less(g.nodes_[a].point() - pu, g.nodes_[b].point() - pu);
+      };
+      const auto rb = removed_to.begin() + removed_at[u],
+                 re = removed_to.begin() + removed_at[u + 1];
+      // The added edges in angular order, each once (a node is equal only to itself in the
+      // order, so its copies end up side by side).
+      extra.assign(added_to.begin() + added_at[u], added_to.begin() + added_at[u + 1]);
+      std::sort(extra.begin(), extra.end(), before);
+      extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+      // Written into buffers sized for the longest outcome (the old list and every added edge).
+      const bool merged = ou != kNone && !at_area[u];
+      const EdgeId b0 = merged ? old.offsets_[ou] : 0, b1 = merged ? old.ends_[ou] : 0;
+      ids.resize(size_t{b1 - b0} + extra.size());
+      src_ids.resize(ids.size());
+      size_t k = 0, x = 0;
+      extra_k.clear();
+      const size_t pos_at = pos.size();
+      pos.resize(pos_at + (b1 - b0));
+      for (auto it = rb; it != re; ++it) gone[*it] = 1;
+      if (merged) {
+        // Where each added edge goes in the old list (binary searches: usually one or two edges
+        // are added to a long list), then the old list with them merged in.
+        at.clear();
+        size_t kept = 0;
+        for (const NodeId w : extra) {
+          const EdgeId p = list_position(old, order, pu, g.nodes_[w].point() - pu,
+                                         at.empty() ? b0 : at.back(), b1);
+          // An old edge found again (through an area where cells were only freed): the old
+          // entry stays.
+          if (p < b1 && to_new[old.targets_[p]] == w && !at_area[w] && !gone[w]) continue;
+          at.push_back(p);
+          extra[kept++] = w;
         }
-        const NodeId v = to_new[old.targets_[e]];
-        if (v == kNone || at_area[v] || gone[v]) {
-          pos[pos_at + (e - b0)] = kNone;
-          continue;
+        extra.resize(kept);
+        for (EdgeId e = b0; e < b1; ++e) {
+          while (x < extra.size() && at[x] == e) {
+            extra_k.push_back(uint32_t(k));
+            ids[k] = extra[x++];
+            src_ids[k++] = kNone;
+          }
+          const NodeId v = to_new[old.targets_[e]];
+          if (v == kNone || at_area[v] || gone[v]) {
+            pos[pos_at + (e - b0)] = kNone;
+            continue;
+          }
+          pos[pos_at + (e - b0)] = EdgeId(k);
+          ids[k] = v;
+          src_ids[k++] = e;
         }
-        pos[pos_at + (e - b0)] = EdgeId(k);
-        ids[k] = v;
-        src_ids[k++] = e;
       }
+      for (auto it = rb; it != re; ++it) gone[*it] = 0;
+      while (x < extra.size()) {
+        if (merged) extra_k.push_back(uint32_t(k));
+        ids[k] = extra[x++];
+        src_ids[k++] = kNone;
+      }
+      ids.resize(k);
+      src_ids.resize(k);
+      bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
+                  old.ends_[ou] - old.offsets_[ou] == ids.size();
+      for (size_t i = 0; same && i < ids.size(); ++i)
+        same = to_new[old.targets_[old.offsets_[ou] + i]] == ids[i];
+      if (same) {
+        pos.resize(pos_at);
+        continue;
+      }
+      if (merged) pos_base[u] = uint32_t(pos_at);
+      for (const uint32_t i : extra_k) extra_flat.push_back(uint32_t(flat.size()) + i);
+      extra_begin.push_back(uint32_t(extra_flat.size()));
+      list_of[u] = uint32_t(lists.size());
+      lists.push_back({uint32_t(flat.size()), uint32_t(flat.size() + ids.size())});
+      flat.insert(flat.end(), ids.begin(), ids.end());
+      flat_src.insert(flat_src.end(), src_ids.begin(), src_ids.end());
+      m.listed.push_back(u);
+      ++m.changed;
     }
-    for (auto it = rb; it != re; ++it) gone[*it] = 0;
-    while (x < extra.size()) {
-      if (merged) extra_k.push_back(uint32_t(k));
-      ids[k] = extra[x++];
-      src_ids[k++] = kNone;
-    }
-    ids.resize(k);
-    src_ids.resize(k);
-    bool same = ou != kNone && old.nodes_[ou].quadrant == g.nodes_[u].quadrant &&
-                old.ends_[ou] - old.offsets_[ou] == ids.size();
-    for (size_t i = 0; same && i < ids.size(); ++i)
-      same = to_new[old.targets_[old.offsets_[ou] + i]] == ids[i];
-    if (same) {
-      pos.resize(pos_at);
-      continue;
-    }
-    if (merged) pos_base[u] = uint32_t(pos_at);
-    for (const uint32_t i : extra_k) extra_flat.push_back(uint32_t(flat.size()) + i);
-    extra_begin.push_back(uint32_t(extra_flat.size()));
-    list_of[u] = uint32_t(lists.size());
-    lists.push_back({uint32_t(flat.size()), uint32_t(flat.size() + ids.size())});
-    flat.insert(flat.end(), ids.begin(), ids.end());
-    flat_src.insert(flat_src.end(), src_ids.begin(), src_ids.end());
-    ++stats.changed_lists;
+  };
+  // On two threads when the lists are long, split where half the old entries lie before.
+  size_t entries = 0;
+  if (threads != 1 && old.targets_.size() >= kParallelListsSlots)
+    for (NodeId u = 0; u < n; ++u)
+      if (touched[u] && to_old[u] != kNone)
+        entries += old.ends_[to_old[u]] - old.offsets_[to_old[u]];
+  NodeId half = NodeId(n);
+  if (threaded(entries, kParallelMerge)) {
+    size_t below = 0;
+    for (half = 0; half < n && 2 * below < entries; ++half)
+      if (touched[half] && to_old[half] != kNone)
+        below += old.ends_[to_old[half]] - old.offsets_[to_old[half]];
   }
+  run_in_parts(half < n, half, n, [&](int part, size_t u0, size_t u1) {
+    merge_lists(s.merged[part], NodeId(u0), NodeId(u1));
+  });
+  UpdateScratch::Merged& merged = s.merged[0];
+  if (half < n) {  // the second part's lists appended to the first's
+    const UpdateScratch::Merged& m = s.merged[1];
+    const uint32_t lists0 = uint32_t(merged.lists.size()), flat0 = uint32_t(merged.flat.size()),
+                   pos0 = uint32_t(merged.pos.size()), extra0 = uint32_t(merged.extra_flat.size());
+    for (const NodeId u : m.listed) {
+      list_of[u] += lists0;
+      if (pos_base[u] != kNone) pos_base[u] += pos0;
+    }
+    for (const auto& [b, e] : m.lists) merged.lists.push_back({b + flat0, e + flat0});
+    merged.flat.insert(merged.flat.end(), m.flat.begin(), m.flat.end());
+    merged.flat_src.insert(merged.flat_src.end(), m.flat_src.begin(), m.flat_src.end());
+    merged.pos.insert(merged.pos.end(), m.pos.begin(), m.pos.end());
+    for (const uint32_t f : m.extra_flat) merged.extra_flat.push_back(f + flat0);
+    for (size_t i = 1; i < m.extra_begin.size(); ++i)
+      merged.extra_begin.push_back(m.extra_begin[i] + extra0);
+    merged.changed += m.changed;
+  }
+  stats.changed_lists += merged.changed;
+  const std::vector<std::pair<uint32_t, uint32_t>>& lists = merged.lists;
+  const std::vector<NodeId>& flat = merged.flat;
+  const std::vector<EdgeId>&flat_src = merged.flat_src, &pos = merged.pos;
+  const std::vector<uint32_t>&extra_flat = merged.extra_flat, &extra_begin = merged.extra_begin;
 
   if (syncing.valid()) syncing.get();
   // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, in

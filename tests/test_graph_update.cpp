@@ -322,8 +322,9 @@ TEST_P(SpareFromTheSameOrigin, EqualsAFreshBuild) {
 INSTANTIATE_TEST_SUITE_P(GraphUpdate, SpareFromTheSameOrigin, ::testing::Values(1u, 2u));
 
 TEST(GraphUpdate, LargeChangesOnTwoThreadsEqualAFreshBuild) {
-  // Changes large enough for every part that may run on a second thread (the spare's copy, the
-  // cone search, the scans toward a freed area, the changed lists): blocked and freed again.
+  // Changes large enough for every part that may run on a second thread on a graph of this size
+  // (the spare's copy, the cone search, the rescans of the area corners, the scans toward a
+  // freed area): blocked and freed again.
   const TangentGraph base = TangentGraph::build(load("London_2_512"));
   const Grid& grid = base.grid();
   std::vector<std::pair<std::string, std::vector<Cell>>> cases;
@@ -348,6 +349,28 @@ TEST(GraphUpdate, LargeChangesOnTwoThreadsEqualAFreshBuild) {
     expect_equal(blocked, blocked.grid(), what + " blocked");
     TangentGraph spare = update_graph(base, {}, {}, nullptr, nullptr, 2);
     const TangentGraph back = update_graph(blocked, {}, cells, nullptr, &spare, 2);
+    EXPECT_TRUE(graph_difference(back, base).empty()) << what << " freed again";
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(GraphUpdate, LargeChangesToALargeGraphOnTwoThreadsEqualAFreshBuild) {
+  // On a graph of more than 2^20 edge slots the merge of the touched lists and the work on the
+  // changed ones run in two parts too: blocked and freed again, both compared with a build.
+  const TangentGraph base = TangentGraph::build(load("London_2_1024"));
+  ASSERT_GE(base.edge_slots(), size_t{1} << 20);
+  const Grid& grid = base.grid();
+  for (const auto& [x0, y0, side] : {std::array{400, 360, 64}, std::array{512, 512, 24}}) {
+    std::vector<Cell> cells;
+    for (int y = y0; y < y0 + side; ++y)
+      for (int x = x0; x < x0 + side; ++x)
+        if (!grid.blocked(x, y)) cells.push_back({x, y});
+    const std::string what = std::to_string(side) + " x " + std::to_string(side);
+    UpdateStats stats;
+    const TangentGraph blocked = update_graph(base, cells, {}, &stats, nullptr, 2);
+    EXPECT_GT(stats.changed_lists, 100u) << what;
+    expect_equal(blocked, blocked.grid(), what + " blocked");
+    const TangentGraph back = update_graph(blocked, {}, cells, nullptr, nullptr, 2);
     EXPECT_TRUE(graph_difference(back, base).empty()) << what << " freed again";
     if (HasFatalFailure()) return;
   }
