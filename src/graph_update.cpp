@@ -229,6 +229,10 @@ constexpr size_t kParallelMerge = size_t{1} << 15;
 // of kRescansPerChunk (each scans every tangent direction, about 10 us on London_2_512).
 constexpr size_t kParallelRescans = 16;
 constexpr size_t kRescansPerChunk = 4;
+// Scans from the pieces of a freed area's sides from which they are split over two threads (a
+// 64 x 64 area has 32: 4 to 6% off freeing it on the London maps; 8 for 16 x 16, which gained
+// nothing, and a single cell 4, which lost 20%).
+constexpr size_t kParallelPieces = 16;
 // Corners to scan toward an area with freed cells from which they are split over two threads,
 // taken in chunks of kScansPerChunk.
 constexpr size_t kParallelScans = 256;
@@ -407,6 +411,18 @@ struct UpdateScratch {
     EdgeId e, lo, oe;
     uint32_t f;  // e's entry in `flat`
   };
+  // A scan from a piece of an area's side k (on grid line js, beyond it dir_y; [pa, pb]
+  // doubled, toward dir_x), and a corner u it reported with the part x0 .. x1 of that side.
+  struct PieceJob {
+    int k, js, dir_y, dir_x;
+    int64_t pa, pb;
+  };
+  struct Seen {
+    NodeId u;
+    int k;
+    int64_t x0, x1;
+  };
+  std::vector<PieceJob> piece_jobs;
   std::vector<NodeId> to_new, holes, to_old, added_ids;
   std::vector<uint8_t> is_new, hole, at_area, touched;
   std::vector<std::pair<NodeId, NodeId>> moved, removed, added;
@@ -437,13 +453,14 @@ struct UpdateScratch {
     std::vector<EdgeId> singles;
     std::vector<std::pair<NodeId, NodeId>> removed, added;
     VisibilityScanner::ScanBuffer buf;
+    PieceScan piece_scan;
+    std::vector<Seen> seen;
     size_t scans = 0;
   };
   Part parts[2];
   std::vector<std::pair<EdgeId, EdgeId>> range;
   std::vector<std::pair<EdgeId, EdgeId>> released;  // slots given up by this update
   std::vector<EdgeId> shift;                        // per node, how far defragment moved it
-  PieceScan piece_scan;
 };
 
 UpdateScratchHolder::UpdateScratchHolder() noexcept = default;
@@ -1181,7 +1198,6 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   std::vector<Candidate>& candidates = s.candidates;
   std::vector<uint32_t>& candidate_of = s.candidate_of;
   candidate_of.assign(n, kNone);
-  PieceScan& piece_scan = s.piece_scan;
   for (const Area& a : areas) {
     if (!a.freed) continue;
     candidates.clear();
@@ -1189,46 +1205,13 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     // half-plane beyond it (dir_y): its pieces, each scanned toward falling x (in the transposed
     // plane: a falling y, the corners above the piece or level with it) and, when both_ways,
     // toward growing x.
+    std::vector<UpdateScratch::PieceJob>& jobs = s.piece_jobs;
+    jobs.clear();
     const auto side = [&](int k, int js, int dir_y, int lo, int hi, bool both_ways) {
-      const bool transposed = k >= 2;
-      const BitPlane& cells = transposed ? g.los_.cells_t_ : g.los_.cells_;
-      // Corner (i, j) of the plane, seen from the part x0 .. x1 of the piece, toward the line on
-      // side dir_y: its node when it is one outside the areas that an edge through the part
-      // could leave tangentially (sign(dx) * sign(dy) * type <= 0, the same transposed: dy has
-      // the sign -dir_y, dx that of x0 - 2i .. x1 - 2i, one sign unless the part lies across
-      // the corner's column), else -1.
-      const auto end_node = [&](int i, int j, int64_t x0, int64_t x1, int toward) -> int64_t {
-        const int64_t u = transposed ? g.node_at(j, i) : g.node_at(i, j);
-        if (u < 0 || at_area[size_t(u)]) return -1;
-        const int64_t dx0 = x0 - 2 * int64_t{i}, dx1 = x1 - 2 * int64_t{i};
-        if ((dx0 > 0 || dx1 < 0) &&
-            (dx0 > 0 ? 1 : -1) * toward * g.nodes_[size_t(u)].quadrant.type() > 0)
-          return -1;
-        return u;
-      };
       for (int64_t pa = 2 * int64_t{lo}; pa < 2 * int64_t{hi} + 2; pa += 2 * kPiece) {
         const int64_t pb = std::min<int64_t>(pa + 2 * kPiece, 2 * int64_t{hi} + 2);
-        for (const int dir_x : {-1, 1}) {
-          if (dir_x > 0 && !both_ways) break;
-          scan_from_piece(cells, js, dir_y, pa, pb, dir_x, {{0, 1}, {1, 0}}, piece_scan,
-                          [&](int i, int j, int64_t x0, int64_t x1, const PieceScan::Interval&) {
-                            const int64_t u = end_node(i, j, x0, x1, -dir_y);
-                            if (u < 0) return;
-                            uint32_t& c = candidate_of[size_t(u)];
-                            if (c == kNone) {
-                              c = uint32_t(candidates.size());
-                              Candidate fresh{NodeId(u), {}, {}};
-                              for (int q = 0; q < 4; ++q) {
-                                fresh.lo[q] = std::numeric_limits<int64_t>::max();
-                                fresh.hi[q] = std::numeric_limits<int64_t>::min();
-                              }
-                              candidates.push_back(fresh);
-                            }
-                            Candidate& cand = candidates[c];
-                            cand.lo[k] = std::min(cand.lo[k], x0);
-                            cand.hi[k] = std::max(cand.hi[k], x1);
-                          });
-        }
+        jobs.push_back({k, js, dir_y, -1, pa, pb});
+        if (both_ways) jobs.push_back({k, js, dir_y, 1, pa, pb});
       }
     };
     // Each edge is scanned from its upper end (its left one when it is horizontal): that end u
@@ -1237,6 +1220,49 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     side(0, a.y0, -1, a.x0, a.x1, true);
     side(2, a.x0, -1, a.y0, a.y1, false);     // left, transposed: x is the map's y
     side(3, a.x1 + 1, 1, a.y0, a.y1, false);  // right
+    // The piece scans, on two threads when there are several (each noting the corners it
+    // reports with their parts of the side), then gathered per corner.
+    const auto piece = [&](size_t i, unsigned t) {
+      const UpdateScratch::PieceJob job = jobs[i];
+      const bool transposed = job.k >= 2;
+      const BitPlane& cells = transposed ? g.los_.cells_t_ : g.los_.cells_;
+      std::vector<UpdateScratch::Seen>& seen = s.parts[t].seen;
+      // Corner (i, j) of the plane, seen from the part x0 .. x1 of the piece, toward the line on
+      // side dir_y: its node when it is one outside the areas that an edge through the part
+      // could leave tangentially (sign(dx) * sign(dy) * type <= 0, the same transposed: dy has
+      // the sign -dir_y, dx that of x0 - 2i .. x1 - 2i, one sign unless the part lies across
+      // the corner's column).
+      const int toward = -job.dir_y;
+      scan_from_piece(cells, job.js, job.dir_y, job.pa, job.pb, job.dir_x, {{0, 1}, {1, 0}},
+                      s.parts[t].piece_scan,
+                      [&](int ci, int cj, int64_t x0, int64_t x1, const PieceScan::Interval&) {
+                        const int64_t u = transposed ? g.node_at(cj, ci) : g.node_at(ci, cj);
+                        if (u < 0 || at_area[size_t(u)]) return;
+                        const int64_t dx0 = x0 - 2 * int64_t{ci}, dx1 = x1 - 2 * int64_t{ci};
+                        if ((dx0 > 0 || dx1 < 0) &&
+                            (dx0 > 0 ? 1 : -1) * toward * g.nodes_[size_t(u)].quadrant.type() > 0)
+                          return;
+                        seen.push_back({NodeId(u), job.k, x0, x1});
+                      });
+    };
+    for (auto& part : s.parts) part.seen.clear();
+    detail::parallel_for(jobs.size(), threaded(jobs.size(), kParallelPieces) ? 2 : 1, 1, piece);
+    for (const auto& part : s.parts)
+      for (const UpdateScratch::Seen& v : part.seen) {
+        uint32_t& c = candidate_of[v.u];
+        if (c == kNone) {
+          c = uint32_t(candidates.size());
+          Candidate fresh{v.u, {}, {}};
+          for (int q = 0; q < 4; ++q) {
+            fresh.lo[q] = std::numeric_limits<int64_t>::max();
+            fresh.hi[q] = std::numeric_limits<int64_t>::min();
+          }
+          candidates.push_back(fresh);
+        }
+        Candidate& cand = candidates[c];
+        cand.lo[v.k] = std::min(cand.lo[v.k], v.x0);
+        cand.hi[v.k] = std::max(cand.hi[v.k], v.x1);
+      }
     // The scans, on two threads when there are many (each with its own output), in chunks
     // taken by whichever is free: a scan's cost varies with how far its corner sees.
     for (auto& part : s.parts) {
