@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -249,7 +248,6 @@ constexpr uint64_t room(uint64_t len) {
   return len + len / 8 + 4;
 }
 
-using detail::on_a_thread;
 using detail::run_in_parts;
 
 // The length, in cells, of the pieces an area's sides are cut into for scan_from_piece: the
@@ -825,7 +823,10 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // g's edge arrays made old's: a large copy on a second thread, beside the work up to the
   // writing of the lists (which reads old and writes none of g's edge arrays).
   const SyncPlan plan = plan_sync(g, old);
-  std::future<void> syncing;  // declared after g: waited for before g is destroyed
+  // The update's second thread, started at the first part given to it and kept for the next
+  // (declared after g, the tasks after it: one still running is waited for before what it
+  // works on is destroyed).
+  detail::Helper helper;
   // Whether work of `size` (at least `least`) goes to two threads: asked only for large work,
   // as the hardware's thread count is read from the system.
   int hardware = -1;
@@ -838,8 +839,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   const bool frees = std::any_of(areas.begin(), areas.end(), [](const Area& a) { return a.freed; });
   const size_t sync_least =
       frees || old.targets_.size() >= kParallelListsSlots ? kParallelSyncLarge : kParallelSync;
-  if (threaded(plan.work, sync_least)) syncing = on_a_thread([&] { run_sync(g, old, plan); });
-  if (!syncing.valid()) run_sync(g, old, plan);
+  auto sync = [&] { run_sync(g, old, plan); };
+  detail::Helper::Task syncing(sync);
+  if (threaded(plan.work, sync_least))
+    helper.offer(syncing);
+  else
+    helper.finish(syncing);  // here, now
   patch_geometry(g, old, grid, changes, plan.used);
   g.version_ = std::make_shared<const char>();
   g.nodes_ = old.nodes_;
@@ -1138,7 +1143,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
     }
   };
-  run_in_parts(threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(), search_part);
+  run_in_parts(helper, threaded(cones.size(), kParallelCones), cones.size() / 2, cones.size(),
+               search_part);
   stats.checked_edges += checked[0] + checked[1];
   for (const auto& part : s.parts)
     for (const auto& [a, b] : part.removed) {
@@ -1177,7 +1183,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     scanner.scan_horizontal(pu, 1, visit);
     scanner.scan_horizontal(pu, -1, visit);
   };
-  detail::parallel_for(rescanned.size(), threaded(rescanned.size(), kParallelRescans) ? 2 : 1,
+  detail::parallel_for(helper, threaded(rescanned.size(), kParallelRescans), rescanned.size(),
                        kRescansPerChunk, rescan);
   for (const NodeId u : rescanned) touched[u] = 1;
   for (const auto& part : s.parts)
@@ -1246,7 +1252,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
                       });
     };
     for (auto& part : s.parts) part.seen.clear();
-    detail::parallel_for(jobs.size(), threaded(jobs.size(), kParallelPieces) ? 2 : 1, 1, piece);
+    detail::parallel_for(helper, threaded(jobs.size(), kParallelPieces), jobs.size(), 1, piece);
     for (const auto& part : s.parts)
       for (const UpdateScratch::Seen& v : part.seen) {
         uint32_t& c = candidate_of[v.u];
@@ -1320,7 +1326,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       }
       if (pu.y >= by0 && pu.y <= by1 && bx1 > pu.x) scanner.scan_horizontal(pu, 1, visit);
     };
-    detail::parallel_for(candidates.size(), threaded(candidates.size(), kParallelScans) ? 2 : 1,
+    detail::parallel_for(helper, threaded(candidates.size(), kParallelScans), candidates.size(),
                          kScansPerChunk, [&](size_t c, unsigned t) { scan_one(t, c); });
     stats.cone_scans += s.parts[0].scans + s.parts[1].scans;
     for (const auto& part : s.parts)
@@ -1463,7 +1469,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       if (touched[half] && to_old[half] != kNone)
         below += old.ends_[to_old[half]] - old.offsets_[to_old[half]];
   }
-  run_in_parts(half < n, half, n, [&](int part, size_t u0, size_t u1) {
+  run_in_parts(helper, half < n, half, n, [&](int part, size_t u0, size_t u1) {
     merge_lists(s.merged[part], NodeId(u0), NodeId(u1));
   });
   UpdateScratch::Merged& merged = s.merged[0];
@@ -1490,7 +1496,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   const std::vector<EdgeId>&flat_src = merged.flat_src, &pos = merged.pos;
   const std::vector<uint32_t>&extra_flat = merged.extra_flat, &extra_begin = merged.extra_begin;
 
-  if (syncing.valid()) syncing.get();
+  helper.finish(syncing);  // when the helper has not started it, here
   // ---- the arrays: the changed lists written in their slots (or, when they outgrow them, in
   // a free range or at the end of the arrays), the edges into them given their reverses and
   // successor ranges; everything else stays where it is ----
@@ -1600,7 +1606,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       entries += f1 - f0;
     }
   }
-  const auto in_parts = [&](auto&& part) { run_in_parts(two, split, changed_nodes.size(), part); };
+  const auto in_parts = [&](auto&& part) {
+    run_in_parts(helper, two, split, changed_nodes.size(), part);
+  };
   in_parts([&](int, size_t i0, size_t i1) {
     for (size_t c = i0; c < i1; ++c) {
       const NodeId u = changed_nodes[c];

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <exception>
 #include <future>
@@ -27,19 +28,207 @@ std::future<void> on_a_thread(F&& f) {
   }
 }
 
-/// part(0, 0, end) on this thread; with `two`, part(0, 0, split) here and part(1, split, end) on
-/// a second thread, waited for (also when the first part throws: its exception is rethrown and
-/// the second's dropped; otherwise the second's is rethrown).
+/// A second thread for the length of one job (a graph update): tasks offered to it run there in
+/// the order offered while the offering thread goes on, and a task the helper has not started
+/// when the offering thread finishes it is taken back and run there. So each task is done once
+/// either way, and on the offering thread when the system gives no thread.
+///
+/// The thread starts at the first offer (starting one costs 30 to 100 us on a 2-core VM) and
+/// waits for the next task spinning (waking a sleeping thread costs about as much, longer than
+/// many tasks); it ends after kIdle without a task (a later offer starts another) and is joined
+/// by the destructor. A Task destroyed before it was finished (an exception unwinding the
+/// offering thread) is waited for when running and withdrawn when not started.
+class Helper {
+ public:
+  static constexpr std::chrono::microseconds kIdle{500};
+
+  /// f(), offered with Helper::offer; f must outlive the Task (declare it first).
+  class Task {
+   public:
+    template <class F>
+    explicit Task(F& f) : run_(&call<F>), f_(&f) {}
+    Task(const Task&) = delete;
+    Task& operator=(const Task&) = delete;
+    ~Task() {
+      if (helper_) helper_->withdraw(*this);
+    }
+
+   private:
+    friend class Helper;
+    enum : int { kPending, kRunning, kDone, kTaken };
+    template <class F>
+    static void call(void* f) {
+      (*static_cast<F*>(f))();
+    }
+    void (*run_)(void*);
+    void* f_;
+    Helper* helper_ = nullptr;
+    size_t slot_ = 0;
+    std::atomic<int> state_{kPending};
+    std::exception_ptr error_;
+  };
+
+  Helper() = default;
+  Helper(const Helper&) = delete;
+  Helper& operator=(const Helper&) = delete;
+  ~Helper() {
+    stop_.store(true, std::memory_order_release);
+    if (thread_.joinable()) thread_.join();
+  }
+
+  /// Offers t to the thread (started when none runs). Each Task is offered at most once.
+  void offer(Task& t) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    t.helper_ = this;
+    t.slot_ = queue_.size();
+    queue_.push_back(&t);
+    offered_.store(queue_.size(), std::memory_order_release);
+    if (alive_) return;
+    if (thread_.joinable()) thread_.join();  // one that ended idle (it holds no lock)
+    try {
+      thread_ = std::thread([this] { loop(); });
+      alive_ = true;
+    } catch (const std::system_error&) {  // no thread: finish() runs the task
+    }
+  }
+
+  /// t done: run here when the thread has not started it (or it was never offered), else
+  /// waited for; what it threw is rethrown.
+  void finish(Task& t) {
+    if (!t.helper_ || withdraw(t)) {
+      t.helper_ = nullptr;
+      t.run_(t.f_);
+      return;
+    }
+    t.helper_ = nullptr;
+    if (t.error_) std::rethrow_exception(t.error_);
+  }
+
+ private:
+  // Takes t back (true) when the thread has not started it, else waits until it is done.
+  bool withdraw(Task& t) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      int expected = Task::kPending;
+      if (t.state_.compare_exchange_strong(expected, Task::kTaken, std::memory_order_acq_rel)) {
+        queue_[t.slot_] = nullptr;
+        return true;
+      }
+    }
+    while (t.state_.load(std::memory_order_acquire) != Task::kDone) pause();
+    return false;
+  }
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
+
+  void loop() {
+    auto idle_since = std::chrono::steady_clock::now();
+    for (unsigned spins = 1;; ++spins) {
+      Task* t = nullptr;
+      if (stop_.load(std::memory_order_acquire)) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        alive_ = false;
+        return;
+      }
+      if (offered_.load(std::memory_order_acquire) > taken_) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        t = queue_[taken_++];
+        int expected = Task::kPending;
+        if (t &&
+            !t->state_.compare_exchange_strong(expected, Task::kRunning, std::memory_order_acq_rel))
+          t = nullptr;
+      }
+      if (t) {
+        try {
+          t->run_(t->f_);
+        } catch (...) {
+          t->error_ = std::current_exception();
+        }
+        t->state_.store(Task::kDone, std::memory_order_release);
+        idle_since = std::chrono::steady_clock::now();
+        continue;
+      }
+      pause();
+      if (spins % 256 == 0 && std::chrono::steady_clock::now() - idle_since > kIdle) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (offered_.load(std::memory_order_relaxed) == taken_) {  // an offer now starts another
+          alive_ = false;
+          return;
+        }
+      }
+    }
+  }
+
+  std::mutex mutex_;
+  std::vector<Task*> queue_;  // every task offered; withdrawn ones null (guarded by mutex_)
+  size_t taken_ = 0;          // queue_ entries the thread has looked at (written by it alone)
+  std::atomic<size_t> offered_{0};
+  std::atomic<bool> stop_{false};
+  bool alive_ = false;  // the thread runs its loop (guarded by mutex_)
+  std::thread thread_;
+};
+
+/// part(0, 0, end) on this thread; with `two`, part(1, split, end) offered to the helper and
+/// part(0, 0, split) here (the second part taken back when the helper has not started it).
+/// The first part's exception is rethrown (the second part waited for or withdrawn first),
+/// else the second's.
 template <class Part>
-void run_in_parts(bool two, size_t split, size_t end, Part&& part) {
-  std::future<void> other;
-  if (two) other = on_a_thread([&] { part(1, split, end); });
-  if (!other.valid()) {
+void run_in_parts(Helper& helper, bool two, size_t split, size_t end, Part&& part) {
+  if (!two) {
     part(0, size_t{0}, end);
     return;
   }
+  auto second = [&] { part(1, split, end); };
+  Helper::Task task(second);
+  helper.offer(task);
   part(0, size_t{0}, split);
-  other.get();
+  helper.finish(task);
+}
+
+/// body(i, worker) for every i in [0, n): with `two`, in chunks of `grain` items taken from a
+/// shared counter by this thread (worker 0) and the helper (worker 1), else all here. The first
+/// exception a body throws stops the taking of chunks and is rethrown once both have stopped.
+template <class Body>
+void parallel_for(Helper& helper, bool two, size_t n, size_t grain, Body&& body) {
+  grain = std::max<size_t>(1, grain);
+  if (!two || n <= grain) {
+    for (size_t i = 0; i < n; ++i) body(i, 0u);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  const auto work = [&](unsigned worker) {
+    try {
+      while (!failed.load(std::memory_order_relaxed)) {
+        const size_t begin = next.fetch_add(grain, std::memory_order_relaxed);
+        if (begin >= n) return;
+        const size_t end = std::min(n, begin + grain);
+        for (size_t i = begin; i < end; ++i) body(i, worker);
+      }
+    } catch (...) {
+      failed.store(true, std::memory_order_relaxed);
+      throw;
+    }
+  };
+  auto second = [&] { work(1); };
+  Helper::Task task(second);
+  helper.offer(task);
+  try {
+    work(0);
+  } catch (...) {
+    try {
+      helper.finish(task);  // worker 1 stops at its next chunk
+    } catch (...) {
+    }
+    throw;
+  }
+  helper.finish(task);
 }
 
 /// The workers parallel_for(n, threads, grain, ...) uses at most: `threads` (0: every hardware
