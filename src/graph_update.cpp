@@ -211,18 +211,20 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 constexpr size_t kParallelSync = size_t{1} << 18;
 constexpr size_t kParallelSyncLarge = size_t{1} << 16;
 // Entries of the changed lists from which the work on them is split over two threads, on graphs
-// of at least kParallelListsSlots edge slots: that work mostly waits for memory (the slots of
-// the edges into the lists lie all over the arrays), which a second thread overlaps when the
-// arrays are much larger than the caches (on London_2_1024, 1.3 M slots, it takes 5 to 10% off;
-// on London_2_512, 0.38 M, it cost as much).
+// of at least kParallelListsSlots edge slots or when the second thread already runs: that work
+// mostly waits for memory (the slots of the edges into the lists lie all over the arrays),
+// which a second thread overlaps when the arrays are much larger than the caches (on
+// London_2_1024, 1.3 M slots, it takes 5 to 10% off; on London_2_512, 0.38 M, it cost as much
+// as a thread's start).
 constexpr size_t kParallelLists = size_t{1} << 15;
 constexpr size_t kParallelListsSlots = size_t{1} << 20;
 // Cones to search for old edges through the areas from which they are split over two threads.
 constexpr size_t kParallelCones = 2048;
 // Entries of the old lists of the touched nodes from which they are merged on two threads, on
-// graphs of at least kParallelListsSlots edge slots: like the work on the changed lists, the
-// merge mostly waits for memory there (on London_2_1024 it took 4 to 6% off blocks of 16 x 16
-// and 64 x 64 cells; on London_2_512 it cost 10% for those).
+// graphs of at least kParallelListsSlots edge slots or when the second thread already runs:
+// like the work on the changed lists, the merge mostly waits for memory on the large graphs (on
+// London_2_1024 it took 4 to 6% off blocks of 16 x 16 and 64 x 64 cells; on London_2_512,
+// starting a thread for it cost 10%).
 constexpr size_t kParallelMerge = size_t{1} << 15;
 // Corners at the areas to scan anew from which they are split over two threads, taken in chunks
 // of kRescansPerChunk (each scans every tangent direction, about 10 us on London_2_512).
@@ -827,10 +829,13 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // (declared after g, the tasks after it: one still running is waited for before what it
   // works on is destroyed).
   detail::Helper helper;
-  // Whether work of `size` (at least `least`) goes to two threads: asked only for large work,
-  // as the hardware's thread count is read from the system.
+  // Whether work of `size` goes to two threads: from `least`, or a quarter of that once the
+  // second thread runs (no start to pay: on London_2_512 that took 15 to 22% off freeing, on
+  // London_2_1024 up to 10%). Asked only for large work, as the hardware's thread count is read
+  // from the system.
   int hardware = -1;
   const auto threaded = [&](size_t size, size_t least) {
+    if (helper.running()) least /= 4;
     if (size < least || threads == 1) return false;
     if (threads >= 2) return true;
     if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
@@ -1458,7 +1463,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   };
   // On two threads when the lists are long, split where half the old entries lie before.
   size_t entries = 0;
-  if (threads != 1 && old.targets_.size() >= kParallelListsSlots)
+  const auto large = [&] { return old.targets_.size() >= kParallelListsSlots || helper.running(); };
+  if (threads != 1 && large())
     for (NodeId u = 0; u < n; ++u)
       if (touched[u] && to_old[u] != kNone)
         entries += old.ends_[to_old[u]] - old.offsets_[to_old[u]];
@@ -1598,7 +1604,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // an edge between two changed lists is written from its end with the lower id).
   size_t split = changed_nodes.size();
   const bool two =
-      old.targets_.size() >= kParallelListsSlots && threaded(flat.size(), kParallelLists);
+      large() && threaded(flat.size(), kParallelLists);
   if (two) {
     size_t entries = 0;
     for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {

@@ -92,6 +92,12 @@ class Helper {
     }
   }
 
+  /// Whether the thread runs now: a task offered now costs no thread's start.
+  bool running() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return alive_;
+  }
+
   /// t done: run here when the thread has not started it (or it was never offered), else
   /// waited for; what it threw is rethrown.
   void finish(Task& t) {
