@@ -1603,8 +1603,7 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
   // an edge between two changed lists is written from its end with the lower id).
   size_t split = changed_nodes.size();
-  const bool two =
-      large() && threaded(flat.size(), kParallelLists);
+  const bool two = large() && threaded(flat.size(), kParallelLists);
   if (two) {
     size_t entries = 0;
     for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {
