@@ -202,14 +202,11 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
 }
 
 // Slots to copy (a scattered one counting 4) from which the edge arrays of the graph an update
-// is made in are brought up to date on a second thread: below, starting one costs more than
-// the copy. A quarter of that on graphs of at least kParallelListsSlots edge slots, where the
-// copy mostly waits for memory (on London_2_1024 it took 3 to 9% off blocks of 1 to 64 x 64
-// cells; on London_2_512 it cost 5 to 7% for 16 x 16), and in an update that frees cells,
-// whose scans keep this thread busy while the copy runs (on London_2_512 it took 10 to 18% off
-// freeing 8 x 8 and 16 x 16 blocks).
-constexpr size_t kParallelSync = size_t{1} << 18;
-constexpr size_t kParallelSyncLarge = size_t{1} << 16;
+// is made in are brought up to date on a second thread, beside the work up to the writing of
+// the lists. That starts the update's second thread, which the later parts then use without a
+// start of their own: below, the start costs more than it saves (2^14 took 10 to 25% off blocks
+// on London_2_512 against 2^18, with the same on London_2_1024; 2^12 gained nothing more).
+constexpr size_t kParallelSync = size_t{1} << 14;
 // Entries of the changed lists from which the work on them is split over two threads, on graphs
 // of at least kParallelListsSlots edge slots or when the second thread already runs: that work
 // mostly waits for memory (the slots of the edges into the lists lie all over the arrays),
@@ -841,12 +838,9 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     if (hardware < 0) hardware = int(std::thread::hardware_concurrency());
     return hardware >= 2;
   };
-  const bool frees = std::any_of(areas.begin(), areas.end(), [](const Area& a) { return a.freed; });
-  const size_t sync_least =
-      frees || old.targets_.size() >= kParallelListsSlots ? kParallelSyncLarge : kParallelSync;
   auto sync = [&] { run_sync(g, old, plan); };
   detail::Helper::Task syncing(sync);
-  if (threaded(plan.work, sync_least))
+  if (threaded(plan.work, kParallelSync))
     helper.offer(syncing);
   else
     helper.finish(syncing);  // here, now
