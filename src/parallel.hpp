@@ -28,6 +28,34 @@ std::future<void> on_a_thread(F&& f) {
   }
 }
 
+/// Items [0, n) handed out in chunks of `grain` from a shared counter to the workers that ask,
+/// until a body throws.
+class Chunks {
+ public:
+  Chunks(size_t n, size_t grain) : n_(n), grain_(std::max<size_t>(1, grain)) {}
+  /// body(i, worker) for every item of the chunks this worker takes; when a body throws, no
+  /// worker takes another chunk and the exception is rethrown.
+  template <class Body>
+  void work(unsigned worker, Body& body) {
+    try {
+      while (!failed_.load(std::memory_order_relaxed)) {
+        const size_t begin = next_.fetch_add(grain_, std::memory_order_relaxed);
+        if (begin >= n_) return;
+        const size_t end = std::min(n_, begin + grain_);
+        for (size_t i = begin; i < end; ++i) body(i, worker);
+      }
+    } catch (...) {
+      failed_.store(true, std::memory_order_relaxed);
+      throw;
+    }
+  }
+
+ private:
+  const size_t n_, grain_;
+  std::atomic<size_t> next_{0};
+  std::atomic<bool> failed_{false};
+};
+
 /// A second thread for the length of one job (a graph update): tasks offered to it run there in
 /// the order offered while the offering thread goes on, and a task the helper has not started
 /// when the offering thread finishes it is taken back and run there. So each task is done once
@@ -207,26 +235,12 @@ void parallel_for(Helper& helper, bool two, size_t n, size_t grain, Body&& body)
     for (size_t i = 0; i < n; ++i) body(i, 0u);
     return;
   }
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
-  const auto work = [&](unsigned worker) {
-    try {
-      while (!failed.load(std::memory_order_relaxed)) {
-        const size_t begin = next.fetch_add(grain, std::memory_order_relaxed);
-        if (begin >= n) return;
-        const size_t end = std::min(n, begin + grain);
-        for (size_t i = begin; i < end; ++i) body(i, worker);
-      }
-    } catch (...) {
-      failed.store(true, std::memory_order_relaxed);
-      throw;
-    }
-  };
-  auto second = [&] { work(1); };
+  Chunks chunks(n, grain);
+  auto second = [&] { chunks.work(1, body); };
   Helper::Task task(second);
   helper.offer(task);
   try {
-    work(0);
+    chunks.work(0, body);
   } catch (...) {
     try {
       helper.finish(task);  // worker 1 stops at its next chunk
@@ -257,22 +271,15 @@ void parallel_for(size_t n, unsigned threads, size_t grain, Body&& body) {
     for (size_t i = 0; i < n; ++i) body(i, 0u);
     return;
   }
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
+  Chunks chunks(n, grain);
   std::exception_ptr error;
   std::mutex error_mutex;
   const auto work = [&](unsigned worker) {
     try {
-      while (!failed.load(std::memory_order_relaxed)) {
-        const size_t begin = next.fetch_add(grain, std::memory_order_relaxed);
-        if (begin >= n) return;
-        const size_t end = std::min(n, begin + grain);
-        for (size_t i = begin; i < end; ++i) body(i, worker);
-      }
+      chunks.work(worker, body);
     } catch (...) {
       const std::lock_guard<std::mutex> lock(error_mutex);
       if (!error) error = std::current_exception();
-      failed.store(true, std::memory_order_relaxed);
     }
   };
   std::vector<std::future<void>> pool;
