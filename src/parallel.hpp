@@ -149,11 +149,18 @@ class Helper {
         return true;
       }
     }
-    while (t.state_.load(std::memory_order_acquire) != Task::kDone) pause();
+    for (unsigned spins = 1; t.state_.load(std::memory_order_acquire) != Task::kDone; ++spins)
+      pause(spins);
     return false;
   }
 
-  static void pause() {
+  // A moment's wait in a spin: now and then the processor is given up, so that on a machine
+  // with fewer cores than threads (or a container's quota) the thread waited for gets to run.
+  static void pause(unsigned spins) {
+    if (spins % 64 == 0) {
+      std::this_thread::yield();
+      return;
+    }
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #else
@@ -188,7 +195,7 @@ class Helper {
         idle_since = std::chrono::steady_clock::now();
         continue;
       }
-      pause();
+      pause(spins);
       if (spins % 256 == 0 && std::chrono::steady_clock::now() - idle_since > kIdle) {
         const std::lock_guard<std::mutex> lock(mutex_);
         if (offered_.load(std::memory_order_relaxed) == taken_) {  // an offer now starts another
