@@ -201,6 +201,15 @@ void group_by_first(const std::vector<std::pair<NodeId, NodeId>>& pairs, size_t 
   at[0] = 0;
 }
 
+// The first i whose items [0, i) weigh at least half of `total` (n at most): where n items are
+// split into two parts of about equal work.
+template <class Weight>
+size_t half_point(size_t n, size_t total, Weight&& weight) {
+  size_t i = 0;
+  for (size_t below = 0; i < n && 2 * below < total; ++i) below += weight(i);
+  return i;
+}
+
 // Slots to copy (a scattered one counting 4) from which the edge arrays of the graph an update
 // is made in are brought up to date on a second thread, beside the work up to the writing of
 // the lists. That starts the update's second thread, which the later parts then use without a
@@ -1232,8 +1241,8 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
       const bool transposed = job.k >= 2;
       const BitPlane& cells = transposed ? g.los_.cells_t_ : g.los_.cells_;
       std::vector<UpdateScratch::Seen>& seen = s.parts[t].seen;
-      // Corner (i, j) of the plane, seen from the part x0 .. x1 of the piece, toward the line on
-      // side dir_y: its node when it is one outside the areas that an edge through the part
+      // Corner (ci, cj) of the plane, seen from the part x0 .. x1 of the piece, toward the line
+      // on side dir_y: its node when it is one outside the areas that an edge through the part
       // could leave tangentially (sign(dx) * sign(dy) * type <= 0, the same transposed: dy has
       // the sign -dir_y, dx that of x0 - 2i .. x1 - 2i, one sign unless the part lies across
       // the corner's column).
@@ -1456,19 +1465,15 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
     }
   };
   // On two threads when the lists are long, split where half the old entries lie before.
+  const auto old_entries = [&](size_t u) -> size_t {
+    return touched[u] && to_old[u] != kNone ? old.ends_[to_old[u]] - old.offsets_[to_old[u]] : 0;
+  };
   size_t entries = 0;
   const auto large = [&] { return old.targets_.size() >= kParallelListsSlots || helper.running(); };
   if (threads != 1 && large())
-    for (NodeId u = 0; u < n; ++u)
-      if (touched[u] && to_old[u] != kNone)
-        entries += old.ends_[to_old[u]] - old.offsets_[to_old[u]];
-  NodeId half = NodeId(n);
-  if (threaded(entries, kParallelMerge)) {
-    size_t below = 0;
-    for (half = 0; half < n && 2 * below < entries; ++half)
-      if (touched[half] && to_old[half] != kNone)
-        below += old.ends_[to_old[half]] - old.offsets_[to_old[half]];
-  }
+    for (NodeId u = 0; u < n; ++u) entries += old_entries(u);
+  const NodeId half =
+      threaded(entries, kParallelMerge) ? NodeId(half_point(n, entries, old_entries)) : NodeId(n);
   run_in_parts(helper, half < n, half, n, [&](int part, size_t u0, size_t u1) {
     merge_lists(s.merged[part], NodeId(u0), NodeId(u1));
   });
@@ -1596,15 +1601,12 @@ TangentGraph GraphUpdater::run(const TangentGraph& old, const Grid& grid,
   // this thread, or (many entries) split in two by entries, the second part on another thread.
   // Each part writes only its own lists' slots and the slots of edges into them (the reverse of
   // an edge between two changed lists is written from its end with the lower id).
-  size_t split = changed_nodes.size();
   const bool two = large() && threaded(flat.size(), kParallelLists);
-  if (two) {
-    size_t entries = 0;
-    for (split = 0; split < changed_nodes.size() && 2 * entries < flat.size(); ++split) {
-      const auto [f0, f1] = lists[list_of[changed_nodes[split]]];
-      entries += f1 - f0;
-    }
-  }
+  const size_t split =
+      !two ? changed_nodes.size() : half_point(changed_nodes.size(), flat.size(), [&](size_t c) {
+        const auto [f0, f1] = lists[list_of[changed_nodes[c]]];
+        return size_t{f1 - f0};
+      });
   const auto in_parts = [&](auto&& part) {
     run_in_parts(helper, two, split, changed_nodes.size(), part);
   };
